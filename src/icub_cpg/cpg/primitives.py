@@ -1,0 +1,427 @@
+"""A network of the seed's motor primitives: discrete + rhythmic generator per DoF.
+
+One :class:`MotorPrimitives` holds ``n`` DoFs (optionally ``batch`` independent copies of the
+network).  Per DoF ``i`` it integrates
+
+* the discrete primitive, Eqs 3-5::
+
+      dh = d (p - h)                       h is reset to 0 at each new goal
+      dy = h^4 v
+      dv = p^4 (b^2/4 (g - y) - b v)       critically damped for every p (the 2010 code's form)
+
+  The seed prints Eq 5 as ``p^4 (-b^2/4)(y - g) - b v``; only with ``p^4`` on both terms, as
+  the original code had it, is the system critically damped for ``p != 1`` as the seed says.
+* the rhythmic primitive riding on it, Eqs 9-10, coupled by Eq 13::
+
+      dx = a (m - r^2)(x - y) - omega z
+      dz = a (m - r^2) z + omega (x - y) + sum_j k_ij z_j + u_i
+      r^2 = (x - y)^2 + z^2
+
+  ``m > 0``: a limit cycle of amplitude ``sqrt(m)`` around ``y``; ``m < 0``: ``x`` settles on
+  ``y`` (Hopf bifurcation at ``m = 0``).  The output angle is ``x``.
+* swing/stance frequencies, Eq 14 (``z > 0`` is swing)::
+
+      omega = omega_swing / (exp(-f z') + 1) + omega_stance / (exp(f z') + 1)
+
+  with ``z' = z / sqrt(|m|)`` the normalised oscillator, so that ``f`` keeps the meaning it had
+  in the 2010 code (oscillators of unit amplitude, ``f = 100``).
+* goals slaved to a rhythmic unit during its swing, Eq 15: ``g_i = g0_i + w_i max(z_j, 0)``.
+* the Eq 16 transitions (:meth:`MotorPrimitives.transition`): *fast* adds ``-sign(z) F sqrt(|m|)``
+  to ``dz`` until ``z`` changes sign, *stop* cancels the rotation and coupling terms so the
+  phase holds.  The zones in which a behaviour requests them are in :mod:`icub_cpg.cpg.feedback`.
+* the drum-hit freeze, Eqs 1-2 (:meth:`MotorPrimitives.freeze`), with an unperturbed copy of
+  ``(x, z)`` that the state is reset to once the copy comes back past the held position.
+* a clock (metronome): a unit Hopf oscillator per network, coupled one way into ``dz`` of any
+  DoF by ``clock_coupling * sqrt(m) * z_clock(phase shifted by clock_phase cycles)``.
+
+Units: angles in rad, ``omega`` in rad/s, ``m`` in rad^2.  Default constants are the 2010
+crawling code's (``b = 5, p = 4, d = 0.5, f = 100, F = 200``) except ``a``: the original ran
+oscillators of unit amplitude with ``a = 2``; in the seed's unnormalised form the same
+convergence rate at a 0.2 rad amplitude is ``a = 2 / 0.2^2 = 50``, our default.  The freeze
+gains ``alpha_x = alpha_y`` are 1000 (the drumming code's 100 let the arm drift by 6 % of its
+amplitude while held; 1000 holds it within 1 %, measured in the tests).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+
+from icub_cpg.cpg import kernel as K
+
+MU_OFF = -1.0
+"""A value of ``mu`` that switches a rhythm off; ``x`` then joins ``y`` at rate ``a |mu|``."""
+
+DEFAULTS: dict[str, float] = {
+    "mu": MU_OFF,
+    "goal": 0.0,
+    "omega_swing": 2.0 * math.pi * 0.5,
+    "omega_stance": 2.0 * math.pi * 0.5,
+    "a": 50.0,
+    "b": 5.0,
+    "p": 4.0,
+    "d": 0.5,
+    "f": 100.0,
+    "F": 200.0,
+    "slave_to": -1.0,
+    "slave_gain": 0.0,
+    "clock_coupling": 0.0,
+    "clock_phase": 0.0,
+    "alpha_x": 1000.0,
+    "alpha_y": 1000.0,
+    "freeze_min_steps": 10.0,
+    "freeze_max_steps": 1e9,
+}
+
+_ROW = {
+    "mu": K.MU,
+    "goal": K.G0,
+    "omega_swing": K.OSW,
+    "omega_stance": K.OST,
+    "a": K.A_,
+    "b": K.B_,
+    "p": K.P_,
+    "d": K.D_,
+    "f": K.FSW,
+    "F": K.FFB,
+    "slave_to": K.SLAVE,
+    "slave_gain": K.SW,
+    "clock_coupling": K.KC,
+    "alpha_x": K.AX,
+    "alpha_y": K.AY,
+    "freeze_min_steps": K.FMIN,
+    "freeze_max_steps": K.FMAX,
+}
+
+# name -> (lower bound, lower bound inclusive?)
+_BOUNDS: dict[str, tuple[float, bool]] = {
+    "omega": (0.0, True),
+    "omega_swing": (0.0, True),
+    "omega_stance": (0.0, True),
+    "a": (0.0, False),
+    "b": (0.0, False),
+    "p": (0.0, False),
+    "d": (0.0, False),
+    "f": (0.0, True),
+    "F": (0.0, True),
+    "alpha_x": (0.0, True),
+    "alpha_y": (0.0, True),
+    "freeze_min_steps": (1.0, True),
+    "freeze_max_steps": (1.0, True),
+    "clock_omega": (0.0, True),
+    "clock_a": (0.0, False),
+}
+
+PARAMETERS = (*_ROW, "omega", "clock_phase", "clock_omega", "clock_a", "coupling")
+"""Every name :meth:`MotorPrimitives.set` accepts."""
+
+STATE_NAMES = ("x", "z", "y", "v", "h")
+_STATE_ROW = {"x": K.X, "z": K.Z, "y": K.Y, "v": K.V, "h": K.H}
+
+MAX_SUBSTEP = 1e-3
+"""Longest internal integration step (s); a longer ``dt`` is split into equal substeps."""
+
+
+def _finite_array(name: str, value: Any) -> np.ndarray:
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(
+            f"{name}: expected a number or an array of numbers, got {value!r}"
+        ) from None
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name}: values must be finite (got NaN or infinity)")
+    return arr
+
+
+class MotorPrimitives:
+    """A network of ``n`` coupled motor primitives (seed Eqs 1-16), optionally batched.
+
+    ``z > 0`` is swing and ``z < 0`` stance (Eq 14).  With ``batch=None`` arrays are of shape
+    ``(n,)``; with ``batch=B`` they are ``(B, n)`` and the B networks evolve independently
+    (same coupling structure, their own parameters and states).
+    """
+
+    def __init__(
+        self,
+        n: int,
+        dt: float = 1e-3,
+        coupling: np.ndarray | None = None,
+        batch: int | None = None,
+        **params: Any,
+    ) -> None:
+        if isinstance(n, bool) or not isinstance(n, int | np.integer) or n < 1:
+            raise ValueError(f"n: expected a positive integer, got {n!r}")
+        if batch is not None and (
+            isinstance(batch, bool) or not isinstance(batch, int | np.integer) or batch < 1
+        ):
+            raise ValueError(f"batch: expected a positive integer or None, got {batch!r}")
+        dt_arr = _finite_array("dt", dt)
+        if dt_arr.shape != () or float(dt_arr) <= 0.0:
+            raise ValueError(f"dt: expected a positive finite number, got {dt!r}")
+        self.n = int(n)
+        self.batched = batch is not None
+        self.batch = int(batch) if batch is not None else 1
+        self.dt = float(dt_arr)
+        self.substeps = max(1, math.ceil(self.dt / MAX_SUBSTEP - 1e-9))
+        self._h = self.dt / self.substeps
+        self.t = 0.0
+
+        B = self.batch
+        self._S = K.empty_state(B, self.n)
+        self._P = np.zeros((B, K.NP, self.n))
+        self._CL = np.zeros((B, K.NCL))
+        self._CL[:, K.CX] = 1.0
+        self._CL[:, K.COM] = DEFAULTS["omega_swing"]
+        self._CL[:, K.CA] = 5.0
+        self._C = np.zeros((0, 3))
+        self._phase = np.zeros((B, self.n))
+        for name, value in DEFAULTS.items():
+            if name in _ROW:
+                self._P[:, _ROW[name], :] = value
+        self._P[:, K.CPC, :] = 1.0
+        self._derive()
+        self._kernel = K.step_parallel if B >= 64 else K.step_serial
+        if coupling is not None:
+            self.set(coupling=coupling)
+        if params:
+            self.set(**params)
+
+    # ------------------------------------------------------------------ parameters
+    def _broadcast(self, name: str, value: Any) -> np.ndarray:
+        arr = _finite_array(name, value)
+        shape = (self.batch, self.n)
+        allowed = [(), (self.n,)]
+        if self.batched:
+            allowed.append(shape)
+        if arr.shape not in allowed:
+            raise ValueError(
+                f"{name}: expected a scalar or an array of shape "
+                f"{' or '.join(str(s) for s in allowed[1:])}, got shape {arr.shape}"
+            )
+        return np.broadcast_to(arr, shape)
+
+    def _check_bounds(self, name: str, arr: np.ndarray) -> None:
+        if name not in _BOUNDS:
+            return
+        lo, inclusive = _BOUNDS[name]
+        bad = arr < lo if inclusive else arr <= lo
+        if np.any(bad):
+            rel = ">=" if inclusive else ">"
+            raise ValueError(f"{name}: must be {rel} {lo:g}, got {np.min(arr):g}")
+
+    def _per_network(self, name: str, value: Any) -> np.ndarray:
+        arr = _finite_array(name, value)
+        allowed = [()] + ([(self.batch,)] if self.batched else [])
+        if arr.shape not in allowed:
+            raise ValueError(f"{name}: expected a scalar per network, got shape {arr.shape}")
+        return np.broadcast_to(arr, (self.batch,))
+
+    def _coupling_entries(self, value: Any) -> np.ndarray:
+        arr = _finite_array("coupling", value)
+        if arr.shape != (self.n, self.n):
+            raise ValueError(f"coupling: expected shape ({self.n}, {self.n}), got {arr.shape}")
+        i, j = np.nonzero(arr)
+        return np.column_stack([i, j, arr[i, j]]).astype(float)
+
+    def set(self, **params: Any) -> None:
+        """Change parameters; scalars broadcast, arrays have shape ``(n,)`` (or ``(B, n)``).
+
+        ``omega`` sets both ``omega_swing`` and ``omega_stance``.  A new ``goal`` resets the
+        go-command ``h`` of the DoFs whose goal changed (Eq 3).  Everything is validated
+        before anything is changed: a bad value raises ``ValueError`` naming the parameter
+        and leaves the network as it was.
+        """
+        unknown = sorted(set(params) - set(PARAMETERS))
+        if unknown:
+            raise ValueError(
+                f"{unknown[0]}: unknown parameter (known: {', '.join(sorted(PARAMETERS))})"
+            )
+        staged: dict[str, np.ndarray] = {}
+        for name, value in params.items():
+            if name == "coupling":
+                staged[name] = self._coupling_entries(value)
+                continue
+            if name in ("clock_omega", "clock_a"):
+                arr = self._per_network(name, value)
+            else:
+                arr = self._broadcast(name, value)
+            self._check_bounds(name, arr)
+            if name == "slave_to":
+                if np.any(arr != np.round(arr)) or np.any(arr < -1) or np.any(arr >= self.n):
+                    raise ValueError(f"slave_to: expected DoF indices in [0, {self.n}) or -1")
+                if np.any(arr == np.arange(self.n)):
+                    raise ValueError("slave_to: a DoF cannot be slaved to itself")
+            staged[name] = arr
+        mins = staged.get("freeze_min_steps", self._P[:, K.FMIN, :])
+        maxs = staged.get("freeze_max_steps", self._P[:, K.FMAX, :])
+        if np.any(np.asarray(maxs) < np.asarray(mins)):
+            raise ValueError("freeze_max_steps: must be >= freeze_min_steps")
+
+        for name, arr in staged.items():
+            if name == "coupling":
+                self._C = arr
+            elif name == "omega":
+                self._P[:, K.OSW, :] = arr
+                self._P[:, K.OST, :] = arr
+            elif name == "goal":
+                changed = self._P[:, K.G0, :] != arr
+                self._S[:, K.H, :][changed] = 0.0
+                self._P[:, K.G0, :] = arr
+            elif name == "clock_phase":
+                self._phase[:] = arr
+                self._P[:, K.CPC, :] = np.cos(2.0 * np.pi * arr)
+                self._P[:, K.CPS, :] = np.sin(2.0 * np.pi * arr)
+            elif name == "clock_omega":
+                self._CL[:, K.COM] = arr
+            elif name == "clock_a":
+                self._CL[:, K.CA] = arr
+            else:
+                self._P[:, _ROW[name], :] = arr
+        self._derive()
+
+    def _derive(self) -> None:
+        P = self._P
+        mu = P[:, K.MU, :]
+        P[:, K.AMP, :] = np.sqrt(np.maximum(mu, 0.0))
+        P[:, K.ANORM, :] = np.where(mu != 0.0, np.sqrt(np.abs(mu)), 1.0)
+        P[:, K.EXPD, :] = np.exp(-P[:, K.D_, :] * self._h)
+
+    def get(self, name: str) -> np.ndarray:
+        """The current value of a parameter (a copy), shape ``(n,)`` or ``(B, n)``."""
+        if name == "omega":
+            name = "omega_swing"
+        if name == "clock_phase":
+            out = self._phase.copy()
+        elif name in ("clock_omega", "clock_a"):
+            out = self._CL[:, K.COM if name == "clock_omega" else K.CA].copy()
+            return out if self.batched else out[0]
+        elif name == "coupling":
+            C = np.zeros((self.n, self.n))
+            C[self._C[:, 0].astype(int), self._C[:, 1].astype(int)] = self._C[:, 2]
+            return C
+        elif name in _ROW:
+            out = self._P[:, _ROW[name], :].copy()
+        else:
+            raise ValueError(f"{name}: unknown parameter")
+        return out if self.batched else out[0]
+
+    # ------------------------------------------------------------------ state
+    @property
+    def state(self) -> dict[str, np.ndarray]:
+        """Views of ``x, z, y, v, h``: writing into them sets the state."""
+        if self.batched:
+            return {k: self._S[:, r, :] for k, r in _STATE_ROW.items()}
+        return {k: self._S[0, r, :] for k, r in _STATE_ROW.items()}
+
+    @property
+    def clock(self) -> np.ndarray:
+        """View of the clock state ``(x_c, z_c)``, shape ``(2,)`` or ``(B, 2)``."""
+        v = self._CL[:, K.CX : K.CZC + 1]
+        return v if self.batched else v[0]
+
+    @property
+    def frozen(self) -> np.ndarray:
+        """Which DoFs are currently frozen by a drum hit (bool copy)."""
+        out = self._S[:, K.FROZEN, :] > 0.5
+        return out if self.batched else out[0]
+
+    @property
+    def modes(self) -> np.ndarray:
+        """The Eq 16 transition mode of each DoF (0 none, 1 fast, 2 stop)."""
+        out = self._S[:, K.MODE, :].astype(int)
+        return out if self.batched else out[0]
+
+    def phase(self) -> np.ndarray:
+        """Oscillator phase ``atan2(z, x - y)`` in cycles, in [0, 1) (swing is [0, 0.5))."""
+        S = self._S
+        ph = np.arctan2(S[:, K.Z, :], S[:, K.X, :] - S[:, K.Y, :]) / (2.0 * np.pi) % 1.0
+        return ph if self.batched else ph[0]
+
+    # ------------------------------------------------------------------ inputs
+    def _mask(self, name: str, mask: Any) -> np.ndarray:
+        arr = np.asarray(mask)
+        if arr.dtype != bool:
+            raise ValueError(f"{name}: expected a boolean mask")
+        shape = (self.batch, self.n)
+        if arr.shape not in [(), (self.n,)] + ([shape] if self.batched else []):
+            raise ValueError(f"{name}: expected a mask of shape ({self.n},), got {arr.shape}")
+        return np.broadcast_to(arr, shape)
+
+    def feedback(self, u: Any) -> None:
+        """Set the additive input ``u`` on ``dz`` (seed Eq 16's u_i); held until changed."""
+        self._P[:, K.U, :] = self._broadcast("u", u)
+
+    def transition(self, mode: Any) -> None:
+        """Request Eq 16 transitions per DoF: 0 none, 1 fast (ends when z changes sign), 2 stop.
+
+        Setting 1 on a DoF already in a fast transition keeps it going; 0 cancels any.
+        """
+        arr = self._broadcast("mode", mode)
+        if np.any((arr != 0) & (arr != 1) & (arr != 2)):
+            raise ValueError("mode: expected 0 (none), 1 (fast) or 2 (stop)")
+        S = self._S
+        cur = S[:, K.MODE, :]
+        new_fast = (arr == K.MODE_FAST) & (cur != K.MODE_FAST)
+        sign = np.where(S[:, K.Z, :] >= 0.0, 1.0, -1.0)
+        S[:, K.MSIGN, :] = np.where(new_fast, sign, S[:, K.MSIGN, :])
+        S[:, K.MODE, :] = arr
+
+    def freeze(self, mask: Any) -> None:
+        """Drum hit (Eqs 1-2): hold the masked DoFs where they are; they resume by themselves.
+
+        An unperturbed copy of ``(x, z)`` runs on; once it comes back past the held position
+        (after at least ``freeze_min_steps`` substeps), the state is reset to the copy, so the
+        DoF goes on in phase with where it would have been.
+        """
+        m = self._mask("mask", mask) & (self._S[:, K.FROZEN, :] < 0.5)
+        S = self._S
+        S[:, K.XHAT, :][m] = S[:, K.X, :][m]
+        S[:, K.XS, :][m] = S[:, K.X, :][m]
+        S[:, K.ZS, :][m] = S[:, K.Z, :][m]
+        S[:, K.FCOUNT, :][m] = 0.0
+        S[:, K.FROZEN, :][m] = 1.0
+
+    def release(self, mask: Any) -> None:
+        """End a freeze now: the state jumps to the unperturbed copy."""
+        m = self._mask("mask", mask) & (self._S[:, K.FROZEN, :] > 0.5)
+        S = self._S
+        S[:, K.X, :][m] = S[:, K.XS, :][m]
+        S[:, K.Z, :][m] = S[:, K.ZS, :][m]
+        S[:, K.FROZEN, :][m] = 0.0
+
+    # ------------------------------------------------------------------ integration
+    def step(self) -> np.ndarray:
+        """Advance one ``dt``; returns the output angles ``x``, shape ``(n,)`` or ``(B, n)``."""
+        self._kernel(self._S, self._P, self._CL, self._C, self._h, self.substeps)
+        self.t += self.dt
+        if self.batched:
+            return self._S[:, K.X, :].copy()
+        return self._S[0, K.X, :].copy()
+
+    def run(self, duration: float) -> np.ndarray:
+        """Advance ``duration`` seconds; returns x at every step, shape ``(steps, n)``.
+
+        With a batch the shape is ``(steps, B, n)``.
+        """
+        d = _finite_array("duration", duration)
+        if d.shape != () or float(d) < 0.0:
+            raise ValueError(f"duration: expected a non-negative number, got {duration!r}")
+        steps = round(float(d) / self.dt)
+        out = np.empty((steps, self.batch, self.n))
+        K.run_serial(self._S, self._P, self._CL, self._C, self._h, self.substeps, steps, out)
+        self.t += steps * self.dt
+        return out if self.batched else out[:, 0, :]
+
+    def snapshot(self) -> dict[str, np.ndarray]:
+        """A copy of the whole internal state (for reset or comparison)."""
+        return {"S": self._S.copy(), "CL": self._CL.copy(), "t": np.array(self.t)}
+
+    def restore(self, snap: Mapping[str, np.ndarray]) -> None:
+        """Put back a state taken by :meth:`snapshot`."""
+        self._S[:] = snap["S"]
+        self._CL[:] = snap["CL"]
+        self.t = float(snap["t"])
