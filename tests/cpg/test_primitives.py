@@ -45,6 +45,18 @@ def test_hopf_bifurcation_at_zero() -> None:
     assert amps[0.01] == pytest.approx(0.1, rel=0.02)
 
 
+def test_rhythm_switched_on_from_rest_starts() -> None:
+    mp = MotorPrimitives(n=1, dt=DT)
+    mp.set(mu=-1.0, goal=0.3)
+    mp.run(5.0)  # at rest on the goal: (x - y, z) = (0, 0)
+    x_before = mp.state["x"][0]
+    mp.set(mu=0.04, omega=2 * np.pi)
+    assert mp.state["x"][0] == x_before  # the seed goes into z, the output does not move
+    mp.run(4.0)
+    X = mp.run(2.0)[:, 0]
+    assert (X.max() - X.min()) / 2 == pytest.approx(0.2, rel=0.02)
+
+
 def test_discrete_primitive_is_monotone_bell_shaped() -> None:
     mp = MotorPrimitives(n=1, dt=DT)
     mp.set(mu=-1.0, goal=0.8)
@@ -298,7 +310,7 @@ def test_eq15_goal_follows_source_during_swing_only() -> None:
     expected = 0.3 + 2.0 * np.maximum(zs, 0.0)
     # y tracks the slaved goal like a critically damped system with the double pole
     # lam = p^4 b / 2 = 640 /s, i.e. with a lag of 2 / lam = 3.1 ms on a ramp
-    lag = int(round(2.0 / (4.0**4 * 5.0 / 2.0) / DT))
+    lag = round(2.0 / (4.0**4 * 5.0 / 2.0) / DT)
     err = np.abs(ys[lag:] - expected[:-lag])
     assert np.max(err) < 0.01 * 0.4  # within 1 % of the 0.4 rad lift
     assert np.allclose(ys[lag:][zs[:-lag] < -0.01], 0.3, atol=1e-3)

@@ -45,13 +45,15 @@ NS = 15
 # ---- parameter rows ---------------------------------------------------------------------
 MU, G0, OSW, OST, A_, B_, P_, D_, FSW, FFB, U = range(11)
 SLAVE, SW, KC, CPC, CPS, AX, AY, FMIN, FMAX, AMP, ANORM, EXPD = range(11, 23)
-NP = 23
+KV, IV = 23, 24  # derived: dt p^4 b^2 / 4 and 1 / (1 + dt p^4 b)
+NP = 25
 
 # ---- clock (per network) ----------------------------------------------------------------
 CX, CZC, COM, CA = range(4)
 NCL = 4
 
 MODE_NONE, MODE_FAST, MODE_STOP = 0, 1, 2
+TINY = 1e-200
 
 
 @numba.njit(cache=True, inline="always")
@@ -69,6 +71,8 @@ def _omega(p, i, z):
     ost = p[OST, i]
     if osw == ost:
         return osw
+    if z == 0.0:  # sigmoid(0) = 1/2, without the exp
+        return 0.5 * (osw + ost)
     s = _sigmoid(p[FSW, i] * z / p[ANORM, i])
     return osw * s + ost * (1.0 - s)
 
@@ -111,9 +115,7 @@ def _network_substep(s, p, cl, c, dt):
             zs = s[ZOLD, src]
             if zs > 0.0:
                 goal += p[SW, i] * zs
-        p4 = pp * pp * pp * pp
-        b = p[B_, i]
-        v = (s[V, i] + dt * p4 * 0.25 * b * b * (goal - s[Y, i])) / (1.0 + dt * p4 * b)
+        v = (s[V, i] + p[KV, i] * (goal - s[Y, i])) * p[IV, i]
         h2 = h * h
         y = s[Y, i] + dt * h2 * h2 * v
         s[H, i] = h
@@ -158,6 +160,10 @@ def _network_substep(s, p, cl, c, dt):
             dh = s[XHAT, i] - xn
             dz /= 1.0 + p[AY, i] * dh * dh
         zn = z + dz
+        if abs(zn) < TINY:  # flush states that decayed to nothing (avoids slow subnormals)
+            zn = 0.0
+        if abs(xn - y) < TINY:
+            xn = y
         s[X, i] = xn
         s[Z, i] = zn
         if mode == MODE_FAST and zn * s[MSIGN, i] <= 0.0:

@@ -121,6 +121,9 @@ PARAMETERS = (*_ROW, "omega", "clock_phase", "clock_omega", "clock_a", "coupling
 STATE_NAMES = ("x", "z", "y", "v", "h")
 _STATE_ROW = {"x": K.X, "z": K.Z, "y": K.Y, "v": K.V, "h": K.H}
 
+SEED = 0.1
+"""Relative size of the z seed that starts a rhythm switched on from rest."""
+
 MAX_SUBSTEP = 1e-3
 """Longest internal integration step (s); a longer ``dt`` is split into equal substeps."""
 
@@ -267,6 +270,9 @@ class MotorPrimitives:
             elif name == "omega":
                 self._P[:, K.OSW, :] = arr
                 self._P[:, K.OST, :] = arr
+            elif name == "mu":
+                self._seed_rhythm(arr)
+                self._P[:, K.MU, :] = arr
             elif name == "goal":
                 changed = self._P[:, K.G0, :] != arr
                 self._S[:, K.H, :][changed] = 0.0
@@ -283,12 +289,26 @@ class MotorPrimitives:
                 self._P[:, _ROW[name], :] = arr
         self._derive()
 
+    def _seed_rhythm(self, mu_new: np.ndarray) -> None:
+        """Start a rhythm switched on from rest: (x - y, z) = (0, 0) is an equilibrium (unstable
+        for m > 0) that the state would never leave; z (not the output x) is set to
+        ``SEED * sqrt(m)``, from which the rhythm reaches 98 % of its amplitude in ~4/(a m) s."""
+        S = self._S
+        off = self._P[:, K.MU, :] <= 0.0
+        r2 = (S[:, K.X, :] - S[:, K.Y, :]) ** 2 + S[:, K.Z, :] ** 2
+        start = off & (mu_new > 0.0) & (r2 < (SEED**2) * mu_new)
+        S[:, K.Z, :][start] = SEED * np.sqrt(mu_new[start])
+
     def _derive(self) -> None:
         P = self._P
         mu = P[:, K.MU, :]
         P[:, K.AMP, :] = np.sqrt(np.maximum(mu, 0.0))
         P[:, K.ANORM, :] = np.where(mu != 0.0, np.sqrt(np.abs(mu)), 1.0)
         P[:, K.EXPD, :] = np.exp(-P[:, K.D_, :] * self._h)
+        p4 = P[:, K.P_, :] ** 4
+        b = P[:, K.B_, :]
+        P[:, K.KV, :] = self._h * p4 * 0.25 * b * b
+        P[:, K.IV, :] = 1.0 / (1.0 + self._h * p4 * b)
 
     def get(self, name: str) -> np.ndarray:
         """The current value of a parameter (a copy), shape ``(n,)`` or ``(B, n)``."""

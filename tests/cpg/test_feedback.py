@@ -1,0 +1,47 @@
+"""The Eq 16 zones and the modes they request (seed Fig. 11)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from icub_cpg.cpg import FAST, NONE, STOP, MotorPrimitives, eq16_modes, phase_of, zone
+from icub_cpg.cpg.feedback import END_OF_STANCE, END_OF_SWING, LATE_SWING, MID
+
+
+def _at(phase: float, amp: float = 0.2) -> tuple[np.ndarray, np.ndarray]:
+    th = 2 * np.pi * np.atleast_1d(phase)
+    return amp * np.cos(th), amp * np.sin(th)
+
+
+@pytest.mark.parametrize(
+    ("phase", "expected"),
+    [(0.1, MID), (0.3, LATE_SWING), (0.47, END_OF_SWING), (0.6, MID), (0.97, END_OF_STANCE)],
+)
+def test_zones(phase: float, expected: int) -> None:
+    assert zone(*_at(phase))[0] == expected
+    assert phase_of(*_at(phase))[0] == pytest.approx(phase)
+
+
+def test_primitive_phase_agrees_with_zone_convention() -> None:
+    mp = MotorPrimitives(n=1)
+    mp.set(mu=0.04, omega=np.pi)
+    mp.state["x"][:] = 0.2
+    mp.state["z"][:] = 1e-9
+    mp.run(0.5)  # a quarter cycle into the 2 s cycle: mid swing, z > 0
+    assert mp.state["z"][0] > 0
+    assert mp.phase()[0] == pytest.approx(0.25, abs=0.01)
+
+
+def test_modes_follow_the_seed_policies() -> None:
+    ph = np.array([0.97, 0.97, 0.97, 0.47, 0.47, 0.3, 0.3, 0.6])
+    x, z = _at(ph)
+    contact = np.array([True, True, False, True, False, True, False, False])
+    support = np.array([False, True, True, True, True, True, True, True])
+    modes = eq16_modes(x, z, contact, support)
+    assert modes.tolist() == [STOP, NONE, FAST, FAST, STOP, FAST, NONE, NONE]
+
+
+def test_zone_width_is_checked() -> None:
+    with pytest.raises(ValueError, match=r"^width:"):
+        zone(*_at(0.1), width=0.3)
