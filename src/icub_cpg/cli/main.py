@@ -1,0 +1,96 @@
+"""The ``icub-cpg`` command line.
+
+Every run command accepts ``--json`` and then prints exactly one JSON object on stdout
+(progress and logs go to stderr).  Bad input exits with status 2 and a one-line error.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any, NoReturn
+
+
+class UsageError(Exception):
+    """Bad user input: reported on one line, exit status 2."""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> NoReturn:
+        sys.stderr.write(f"{self.prog}: error: {message}\n")
+        raise SystemExit(2)
+
+
+def _emit(result: dict[str, Any], as_json: bool) -> None:
+    if as_json:
+        sys.stdout.write(json.dumps(result) + "\n")
+        return
+    for k, v in result.items():
+        sys.stdout.write(f"{k}: {v:.4g}\n" if isinstance(v, float) else f"{k}: {v}\n")
+
+
+def _out_path(value: str) -> Path:
+    path = Path(value)
+    if path.suffix.lower() not in (".png", ".pdf", ".svg"):
+        raise UsageError(f"--out: expected a .png, .pdf or .svg file name, got {value!r}")
+    if path.parent != Path() and not path.parent.is_dir():
+        raise UsageError(f"--out: folder {str(path.parent)!r} does not exist")
+    return path
+
+
+def cmd_figure(args: argparse.Namespace) -> int:
+    from icub_cpg.analysis.figures import FIGURES
+
+    if args.name not in FIGURES:
+        raise UsageError(f"NAME: unknown figure {args.name!r} (known: {', '.join(FIGURES)})")
+    out = _out_path(args.out)
+    fig = FIGURES[args.name]()
+    fig.savefig(out, dpi=args.dpi)
+    print(f"wrote {out}", file=sys.stderr)
+    return 0
+
+
+def cmd_bench(args: argparse.Namespace) -> int:
+    from icub_cpg.bench import bench_cpg
+
+    print("benchmarking the CPG network (numba vs numpy) ...", file=sys.stderr)
+    result: dict[str, Any] = bench_cpg(batch=args.batch)
+    _emit(result, args.json)
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    from icub_cpg.analysis.figures import FIGURES
+
+    p = _Parser(prog="icub-cpg", description="CPG control of the iCub (RobotCub D3.8).")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    f = sub.add_parser("figure", help="draw one of the seed's figures from real runs")
+    f.add_argument("name", metavar="NAME", help=f"one of: {', '.join(FIGURES)}")
+    f.add_argument("--out", required=True, help="output image (.png, .pdf or .svg)")
+    f.add_argument("--dpi", type=int, default=120)
+    f.set_defaults(func=cmd_figure)
+
+    b = sub.add_parser("bench", help="measure the speed of the CPG and the simulation")
+    b.add_argument("--json", action="store_true", help="print one JSON object")
+    b.add_argument("--batch", type=int, default=1024, help="networks in the batch benchmark")
+    b.set_defaults(func=cmd_bench)
+    return p
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``icub-cpg`` command."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args))
+    except (UsageError, ValueError) as exc:
+        sys.stderr.write(f"icub-cpg {args.command}: error: {exc}\n")
+        return 2
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,43 @@
+"""The command-line contract: figures are written, bad input exits 2 with a one-line error."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib.image as mpimg
+import numpy as np
+import pytest
+
+from icub_cpg.cli.main import main
+
+
+@pytest.mark.parametrize("name", ["primitives", "swing-stance", "feedback", "trot"])
+def test_figure_is_written(name: str, tmp_path: Path) -> None:
+    out = tmp_path / f"{name}.png"
+    assert main(["figure", name, "--out", str(out), "--dpi", "50"]) == 0
+    img = mpimg.imread(out)
+    assert img.shape[0] > 100 and img.shape[1] > 100
+    assert np.std(img) > 0.05  # something is drawn
+
+
+@pytest.mark.parametrize(
+    ("argv", "field"),
+    [
+        (["figure", "nope", "--out", "x.png"], "NAME"),
+        (["figure", "trot", "--out", "x.txt"], "--out"),
+        (["figure", "trot", "--out", "/no/such/dir/x.png"], "--out"),
+    ],
+)
+def test_bad_input_exits_2_naming_the_field(
+    argv: list[str], field: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and field in err[0]
+
+
+def test_unknown_command_exits_2(capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit) as exc:
+        main(["fly"])
+    assert exc.value.code == 2
+    assert len(capsys.readouterr().err.strip().splitlines()) == 1
