@@ -1,0 +1,104 @@
+"""A safety layer between every behaviour and every robot.
+
+:class:`SafeRobot` wraps any :class:`~icub_cpg.robot.protocol.Robot` and is one itself.  Every
+command passes three checks before it reaches the body:
+
+1. NaN or infinite targets are refused: the last safe command is held, the event is counted.
+2. Targets are clamped inside the joint limits, ``margin`` rad inside each end (or to the
+   middle of the range where the range is narrower than two margins).
+3. Changes are rate-limited to the joint velocity limits over the simulated time since the
+   previous command reached the body.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from icub_cpg.robot.protocol import Reading, Robot
+
+
+@dataclass
+class SafetyReport:
+    """What the layer had to do so far."""
+
+    refused: int = 0  # commands refused (non-finite or wrong shape)
+    clamped: int = 0  # commands with at least one target moved inside the limits
+    rate_limited: int = 0  # commands with at least one target slowed down
+
+    def as_dict(self) -> dict[str, int]:
+        return {"refused": self.refused, "clamped": self.clamped, "rate_limited": self.rate_limited}
+
+
+class SafeRobot:
+    """A :class:`Robot` whose commands are always finite, inside limits and speed-limited."""
+
+    def __init__(self, robot: Robot, margin: float = 0.02, speed_factor: float = 1.0) -> None:
+        if not np.isfinite(margin) or margin < 0:
+            raise ValueError(f"margin: expected a finite value >= 0, got {margin!r}")
+        if not np.isfinite(speed_factor) or speed_factor <= 0:
+            raise ValueError(f"speed_factor: expected a finite value > 0, got {speed_factor!r}")
+        self.robot = robot
+        lim = np.asarray(robot.joint_limits, dtype=float)
+        mid = lim.mean(axis=1)
+        self.lower = np.minimum(lim[:, 0] + margin, mid)
+        self.upper = np.maximum(lim[:, 1] - margin, mid)
+        self.vmax = np.asarray(robot.velocity_limits, dtype=float) * speed_factor
+        self.report = SafetyReport()
+        q0 = np.asarray(robot.read().q, dtype=float)
+        self._last = np.clip(q0, self.lower, self.upper)
+        self._elapsed = 0.0
+
+    @property
+    def joint_names(self) -> tuple[str, ...]:
+        return self.robot.joint_names
+
+    @property
+    def joint_limits(self) -> np.ndarray:
+        return np.column_stack([self.lower, self.upper])
+
+    @property
+    def velocity_limits(self) -> np.ndarray:
+        return self.vmax
+
+    @property
+    def last_command(self) -> np.ndarray:
+        """The last command that reached the robot (a copy)."""
+        return self._last.copy()
+
+    def read(self) -> Reading:
+        return self.robot.read()
+
+    def filter(self, targets: np.ndarray) -> np.ndarray:
+        """The command that would reach the robot for ``targets`` now (updates the report)."""
+        t = np.asarray(targets, dtype=float) if _numeric(targets) else None
+        if t is None or t.shape != self._last.shape or not np.all(np.isfinite(t)):
+            self.report.refused += 1
+            return self._last.copy()
+        c = np.clip(t, self.lower, self.upper)
+        if np.any(c != t):
+            self.report.clamped += 1
+        step = self.vmax * self._elapsed
+        r = np.clip(c, self._last - step, self._last + step)
+        if np.any(r != c):
+            self.report.rate_limited += 1
+        return r
+
+    def command(self, targets: np.ndarray) -> None:
+        safe = self.filter(targets)
+        self.robot.command(safe)
+        self._last = safe
+        self._elapsed = 0.0
+
+    def advance(self, dt: float) -> None:
+        self.robot.advance(dt)
+        self._elapsed += dt
+
+
+def _numeric(x: object) -> bool:
+    try:
+        np.asarray(x, dtype=float)
+    except (TypeError, ValueError):
+        return False
+    return True

@@ -1,0 +1,56 @@
+"""The iCub joint map against the official URDF."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from icub_cpg.robot.icub import (
+    CRAWL_DOFS,
+    DRUM_DOFS,
+    JOINT_NAMES,
+    PARTS,
+    POSTURES,
+    indices,
+    posture_vector,
+    urdf_joint_limits,
+)
+
+
+def test_dof_sets_have_the_seeds_sizes() -> None:
+    assert len(JOINT_NAMES) == 32 and len(set(JOINT_NAMES)) == 32
+    assert len(CRAWL_DOFS) == 22
+    assert len(DRUM_DOFS) == 19
+    assert set(DRUM_DOFS) <= set(CRAWL_DOFS)
+    assert not set(PARTS["torso"]) & set(DRUM_DOFS)
+
+
+@pytest.mark.parametrize("model", ["iCubGazeboV2_5", "iCubGazeboV2_7"])
+def test_urdf_limits(model: str) -> None:
+    lim = urdf_joint_limits(model)
+    i = JOINT_NAMES.index
+    assert lim.lower[i("l_elbow")] == pytest.approx(np.deg2rad(15.0))
+    assert lim.upper[i("r_hip_pitch")] == pytest.approx(np.deg2rad(134.0), abs=1e-3)
+    assert lim.velocity[i("l_knee")] == pytest.approx(7.64)
+    assert lim.velocity[i("l_elbow")] == 5.0  # URDF placeholder 50000 capped
+    assert np.all(lim.lower < lim.upper)
+
+
+def test_unknown_model_is_named() -> None:
+    with pytest.raises(ValueError, match=r"^model:"):
+        urdf_joint_limits("iCubNowhere")
+
+
+@pytest.mark.parametrize("name", sorted(POSTURES))
+def test_postures_are_inside_the_limits(name: str) -> None:
+    lim = urdf_joint_limits()
+    q = posture_vector(name, lim.lower, lim.upper)
+    for joint, value in POSTURES[name].items():
+        assert lim.lower[JOINT_NAMES.index(joint)] <= value <= lim.upper[JOINT_NAMES.index(joint)]
+    assert np.all((q >= lim.lower) & (q <= lim.upper))
+
+
+def test_indices_refuse_unknown_names() -> None:
+    assert indices(["torso_pitch", "l_knee"]).tolist() == [0, 23]
+    with pytest.raises(ValueError, match=r"^joints:"):
+        indices(["l_tail"])
