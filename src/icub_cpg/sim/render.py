@@ -1,0 +1,159 @@
+"""Headless offscreen rendering: MP4 recording and eye-camera images.
+
+Backend: ``MUJOCO_GL=egl`` (Mesa llvmpipe software rendering, no GPU or X server needed).
+``osmesa`` does not work with the installed PyOpenGL/Mesa; ``glfw`` needs a display.  Debian
+packages needed for EGL: ``libegl1`` and ``libegl-mesa0`` (EGL), ``libgl1`` and
+``libgl1-mesa-dri`` (GL + llvmpipe driver), ``libgles2`` (pulled in by libegl-mesa0).
+MuJoCo reads ``MUJOCO_GL`` when ``mujoco`` is first imported; if it is unset and there is no
+``DISPLAY`` this module switches the Renderer's GL context class to EGL itself (see
+``_ensure_backend``), so ``import mujoco`` before this module is fine.
+
+Rendering uses shadows and reflections off (llvmpipe on 2 cores: ~17 ms per 320x240 eye frame,
+~65-75 ms per 320x240 ``track`` frame with the full robot meshes; shadows on costs 2-4x).
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+__all__ = ["VideoRecorder", "eye_image", "make_renderer", "renderer_available"]
+
+_BACKEND_ERROR: str | None = None
+
+
+def _ensure_backend() -> None:
+    """Use EGL for offscreen rendering unless MUJOCO_GL/DISPLAY say otherwise."""
+    global _BACKEND_ERROR
+    if os.environ.get("MUJOCO_GL") or os.environ.get("DISPLAY"):
+        return
+    try:
+        from mujoco.rendering.classic import gl_context
+
+        if getattr(gl_context.GLContext, "__module__", "").startswith("mujoco.egl"):
+            return
+        os.environ.setdefault("PYOPENGL_PLATFORM", "egl")
+        from mujoco.egl import GLContext
+
+        gl_context.GLContext = GLContext
+        os.environ["MUJOCO_GL"] = "egl"
+    except Exception as exc:  # pragma: no cover - depends on the machine
+        _BACKEND_ERROR = f"EGL backend unavailable: {exc!r}"
+
+
+def _scene_flags(renderer: mujoco.Renderer) -> None:
+    renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = False
+    renderer.scene.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = False
+
+
+def make_renderer(model: mujoco.MjModel, width: int, height: int) -> mujoco.Renderer:
+    """``mujoco.Renderer`` with shadows and reflections off (offscreen buffer grown if needed)."""
+    _ensure_backend()
+    if width > model.vis.global_.offwidth:
+        model.vis.global_.offwidth = width
+    if height > model.vis.global_.offheight:
+        model.vis.global_.offheight = height
+    r = mujoco.Renderer(model, height=height, width=width)
+    _scene_flags(r)
+    return r
+
+
+_AVAILABLE: tuple[bool, str] | None = None
+
+
+def renderer_available() -> tuple[bool, str]:
+    """(True, backend) if offscreen rendering works here, else (False, reason)."""
+    global _AVAILABLE
+    if _AVAILABLE is not None:
+        return _AVAILABLE
+    _ensure_backend()
+    if _BACKEND_ERROR:
+        _AVAILABLE = (False, _BACKEND_ERROR)
+        return _AVAILABLE
+    try:
+        spec = mujoco.MjSpec()
+        spec.worldbody.add_geom(type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[0.1, 0, 0])
+        m = spec.compile()
+        with mujoco.Renderer(m, 16, 16) as r:
+            d = mujoco.MjData(m)
+            mujoco.mj_forward(m, d)
+            r.update_scene(d)
+            img = r.render()
+        if img.shape != (16, 16, 3):
+            _AVAILABLE = (False, f"unexpected image shape {img.shape}")
+        else:
+            _AVAILABLE = (True, os.environ.get("MUJOCO_GL", "default"))
+    except Exception as exc:
+        _AVAILABLE = (False, f"offscreen rendering failed (MUJOCO_GL="
+                      f"{os.environ.get('MUJOCO_GL')!r}): {exc!r}")  # fmt: skip
+    return _AVAILABLE
+
+
+class VideoRecorder:
+    """Record an MP4 from ``camera``: call ``maybe_capture(data)`` after every physics step."""
+
+    def __init__(self, model: mujoco.MjModel, path, fps: int = 30, width: int = 640,
+                 height: int = 480, camera: str | int = "track"):  # fmt: skip
+        if not (isinstance(fps, int) and 1 <= fps <= 240):
+            raise ValueError(f"fps must be an int in [1, 240], got {fps!r}")
+        self.model = model
+        self.path = Path(path)
+        self.fps = fps
+        self.camera = camera
+        self.frames: list[np.ndarray] = []
+        self._renderer = make_renderer(model, width, height)
+        self._start: float | None = None
+        self._closed = False
+
+    def maybe_capture(self, data: mujoco.MjData) -> bool:
+        """Grab a frame if sim time reached the next 1/fps instant; True if one was taken."""
+        if self._closed:
+            raise RuntimeError("recorder is closed")
+        if self._start is None:  # frame k is due at start + k / fps: D seconds give D * fps
+            self._start = data.time
+        if data.time + 1e-9 < self._start + len(self.frames) / self.fps:
+            return False
+        self._renderer.update_scene(data, self.camera)
+        self.frames.append(self._renderer.render().copy())
+        return True
+
+    def close(self) -> Path:
+        """Write the MP4 (H.264 via imageio-ffmpeg) and free the renderer."""
+        if self._closed:
+            return self.path
+        self._closed = True
+        self._renderer.close()
+        import imageio.v2 as imageio
+
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        with imageio.get_writer(self.path, fps=self.fps, codec="libx264", macro_block_size=8,
+                                ffmpeg_log_level="error") as w:  # fmt: skip
+            for f in self.frames:
+                w.append_data(f)
+        return self.path
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+
+_EYE_RENDERERS: dict = {}
+
+
+def eye_image(model: mujoco.MjModel, data: mujoco.MjData, side: str = "left",
+              width: int = 320, height: int = 240) -> np.ndarray:  # fmt: skip
+    """RGB image (height, width, 3) uint8 from the ``left_eye``/``right_eye`` camera."""
+    if side not in ("left", "right"):
+        raise ValueError(f"side must be 'left' or 'right', got {side!r}")
+    key = (id(model), width, height)
+    r = _EYE_RENDERERS.get(key)
+    if r is None or r.model is not model:
+        r = make_renderer(model, width, height)
+        _EYE_RENDERERS[key] = r
+    r.update_scene(data, f"{side}_eye")
+    return r.render().copy()

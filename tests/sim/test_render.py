@@ -1,0 +1,59 @@
+"""Tests for icub_cpg.sim.render (headless EGL rendering)."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pytest
+
+mujoco = pytest.importorskip("mujoco")
+pytest.importorskip("icub_models")
+
+from icub_cpg.sim.model import all_fours_state, build_model  # noqa: E402
+from icub_cpg.sim.render import VideoRecorder, eye_image, renderer_available  # noqa: E402
+
+OK, WHY = renderer_available()
+pytestmark = pytest.mark.skipif(not OK, reason=f"no offscreen renderer: {WHY}")
+
+
+@pytest.fixture(scope="module")
+def scene(tmp_path_factory):
+    mp = pytest.MonkeyPatch()
+    mp.setenv("ICUB_CPG_CACHE", str(tmp_path_factory.mktemp("icub_cache")))
+    model = build_model()
+    yield model, all_fours_state(model)
+    mp.undo()
+
+
+def test_video_one_second(scene, tmp_path):
+    import imageio.v3 as iio
+
+    model, data = scene
+    path = tmp_path / "clip.mp4"
+    rec = VideoRecorder(model, path, fps=30, width=320, height=240)
+    steps = round(1.0 / model.opt.timestep)
+    for _ in range(steps):
+        mujoco.mj_step(model, data)
+        rec.maybe_capture(data)
+    rec.close()
+    assert path.stat().st_size > 1000
+    frames = iio.imread(path)
+    assert frames.shape == (30, 240, 320, 3)
+
+
+def test_eye_image(scene):
+    model, data = scene
+    for side in ("left", "right"):
+        img = eye_image(model, data, side, width=320, height=240)
+        assert img.shape == (240, 320, 3) and img.dtype == np.uint8
+        assert img.std() > 5.0
+
+
+def test_eye_render_time(scene):
+    model, data = scene
+    eye_image(model, data)
+    t0 = time.perf_counter()
+    for _ in range(10):
+        eye_image(model, data)
+    assert (time.perf_counter() - t0) / 10 < 0.5
