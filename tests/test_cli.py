@@ -41,3 +41,29 @@ def test_unknown_command_exits_2(capsys: pytest.CaptureFixture[str]) -> None:
         main(["fly"])
     assert exc.value.code == 2
     assert len(capsys.readouterr().err.strip().splitlines()) == 1
+
+
+def test_pose_json(capsys: pytest.CaptureFixture[str]) -> None:
+    import json
+
+    assert main(["pose", "all_fours", "--duration", "2", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["stayed_up"] is True
+    assert out["floor_contacts"] == ["l_hand", "l_lower_leg", "r_hand", "r_lower_leg"]
+    assert 0.30 < out["torso_height_m"] < 0.46
+    assert set(out["touch_n"]) == {"left_arm", "right_arm", "left_leg", "right_leg"}
+
+
+@pytest.mark.parametrize(
+    ("argv", "field"),
+    [
+        (["pose", "handstand"], "NAME"),
+        (["pose", "all_fours", "--duration", "-1"], "--duration"),
+        (["pose", "all_fours", "--video", "x.avi"], "--video"),
+        (["pose", "all_fours", "--model", "iCubMars"], "model"),
+    ],
+)
+def test_pose_bad_input(argv: list[str], field: str, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and field in err[0]

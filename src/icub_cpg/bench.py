@@ -97,3 +97,17 @@ def bench_cpg(batch: int = 1024) -> dict[str, float]:
         "cpg_batch_speedup_vs_numpy": batch_np / batch_s,
         "cpg_batch_size": float(batch),
     }
+
+
+def bench_physics(duration: float = 10.0, repeats: int = 3) -> dict[str, float]:
+    """The iCub holding all fours on the flat floor, physics only: sim s per wall s (best of)."""
+    from icub_cpg.sim.robot import SimRobot
+
+    best = 0.0
+    for _ in range(repeats):
+        robot = SimRobot(noise=0.0)
+        robot.command(robot.read().q)
+        t0 = time.perf_counter()
+        robot.advance(duration)
+        best = max(best, duration / (time.perf_counter() - t0))
+    return {"physics_only_realtime_factor": best, "physics_timestep_s": robot.model.opt.timestep}

@@ -24,11 +24,22 @@ class _Parser(argparse.ArgumentParser):
         raise SystemExit(2)
 
 
+def _plain(obj: Any) -> Any:
+    """numpy scalars and arrays as plain Python values (for JSON)."""
+    if hasattr(obj, "tolist"):
+        return obj.tolist()
+    raise TypeError(f"not JSON serialisable: {type(obj).__name__}")
+
+
 def _emit(result: dict[str, Any], as_json: bool) -> None:
     if as_json:
-        sys.stdout.write(json.dumps(result) + "\n")
+        sys.stdout.write(json.dumps(result, default=_plain) + "\n")
         return
     for k, v in result.items():
+        if isinstance(v, dict):
+            v = ", ".join(
+                f"{a}={b:.4g}" if isinstance(b, float) else f"{a}={b}" for a, b in v.items()
+            )
         sys.stdout.write(f"{k}: {v:.4g}\n" if isinstance(v, float) else f"{k}: {v}\n")
 
 
@@ -54,10 +65,13 @@ def cmd_figure(args: argparse.Namespace) -> int:
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
-    from icub_cpg.bench import bench_cpg
+    from icub_cpg.bench import bench_cpg, bench_physics
 
     print("benchmarking the CPG network (numba vs numpy) ...", file=sys.stderr)
     result: dict[str, Any] = bench_cpg(batch=args.batch)
+    print("benchmarking the physics (all fours, held) ...", file=sys.stderr)
+    result.update(bench_physics())
+    result["crawl_realtime_factor"] = None  # crawling has not landed yet
     _emit(result, args.json)
     return 0
 
@@ -78,6 +92,10 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--json", action="store_true", help="print one JSON object")
     b.add_argument("--batch", type=int, default=1024, help="networks in the batch benchmark")
     b.set_defaults(func=cmd_bench)
+
+    from icub_cpg.cli import sim_commands
+
+    sim_commands.register(sub)
     return p
 
 
@@ -86,6 +104,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
+        if getattr(args, "emits", False):  # a run command: one result object
+            _emit(args.func(args), args.json)
+            return 0
         return int(args.func(args))
     except (UsageError, ValueError) as exc:
         sys.stderr.write(f"icub-cpg {args.command}: error: {exc}\n")

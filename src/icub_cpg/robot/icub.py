@@ -69,8 +69,9 @@ POSTURES: dict[str, dict[str, float]] = {
         **{f"{s}_knee": -2.0 for s in "lr"},
         "neck_pitch": 0.35,  # the original 0.4 is beyond this model's 0.384 rad limit
     },
-    # seated on the floor, legs forward and apart, hands beside the hips
+    # seated on the floor, legs forward and apart, trunk leaning forward onto the hips
     "sitting": {
+        "torso_pitch": 0.3,
         **{f"{s}_hip_pitch": 1.45 for s in "lr"},
         **{f"{s}_hip_roll": 0.35 for s in "lr"},
         **{f"{s}_knee": -0.3 for s in "lr"},

@@ -32,6 +32,16 @@ class Reading:
 
 
 @runtime_checkable
+class Kinematics(Protocol):
+    """Forward kinematics of the body in its own root frame (the role iKin had on the iCub)."""
+
+    def point(self, q: np.ndarray, frame: str, offset: np.ndarray | None = None) -> np.ndarray:
+        """Position (m) of ``offset`` (in ``frame``'s coordinates) with joint angles ``q``,
+        expressed in the root link's frame."""
+        ...
+
+
+@runtime_checkable
 class Robot(Protocol):
     """A body that can be read, commanded and (in simulation) advanced in time."""
 
@@ -60,4 +70,9 @@ class Robot(Protocol):
 
     def advance(self, dt: float) -> None:
         """Let ``dt`` seconds pass (simulation steps them; a real robot waits)."""
+        ...
+
+    @property
+    def kinematics(self) -> Kinematics:
+        """Forward kinematics of this body."""
         ...

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from icub_cpg.robot.protocol import Reading, Robot
+from icub_cpg.robot.protocol import Kinematics, Reading, Robot
 
 
 @dataclass
@@ -61,6 +61,10 @@ class SafeRobot:
     @property
     def velocity_limits(self) -> np.ndarray:
         return self.vmax
+
+    @property
+    def kinematics(self) -> Kinematics:
+        return self.robot.kinematics
 
     @property
     def last_command(self) -> np.ndarray:

@@ -49,6 +49,17 @@ def _scene_flags(renderer: mujoco.Renderer) -> None:
     renderer.scene.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = False
 
 
+def scene_option() -> mujoco.MjvOption:
+    """What a picture shows: visual meshes and pads, no sensor sites or collision geoms."""
+    opt = mujoco.MjvOption()
+    opt.sitegroup[:] = 0
+    opt.geomgroup[3] = 0
+    return opt
+
+
+_OPTION = scene_option()
+
+
 def make_renderer(model: mujoco.MjModel, width: int, height: int) -> mujoco.Renderer:
     """``mujoco.Renderer`` with shadows and reflections off (offscreen buffer grown if needed)."""
     _ensure_backend()
@@ -116,7 +127,7 @@ class VideoRecorder:
             self._start = data.time
         if data.time + 1e-9 < self._start + len(self.frames) / self.fps:
             return False
-        self._renderer.update_scene(data, self.camera)
+        self._renderer.update_scene(data, self.camera, scene_option=_OPTION)
         self.frames.append(self._renderer.render().copy())
         return True
 
@@ -155,5 +166,5 @@ def eye_image(model: mujoco.MjModel, data: mujoco.MjData, side: str = "left",
     if r is None or r.model is not model:
         r = make_renderer(model, width, height)
         _EYE_RENDERERS[key] = r
-    r.update_scene(data, f"{side}_eye")
+    r.update_scene(data, f"{side}_eye", scene_option=_OPTION)
     return r.render().copy()

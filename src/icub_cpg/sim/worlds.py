@@ -497,16 +497,25 @@ def _robot_geoms(model) -> list[int]:
             model.body("root_link").id]  # fmt: skip
 
 
-def initial_state(model: mujoco.MjModel, world: World, settle: float = 0.0) -> mujoco.MjData:
+def initial_state(
+    model: mujoco.MjModel, world: World, settle: float = 0.0, posture: str = "all_fours"
+) -> mujoco.MjData:
     """MjData with the robot placed for ``world`` (position targets = posture).
 
     Flat/Slope: ``ALL_FOURS_POSTURE``; the trunk is pitched so that the hand pads and the knee
     pads lie in one plane (all four touch at once), rotated onto the slope, and the robot is
-    set 2 mm above the floor along its normal.  DrumStand: ``DRUM_POSTURE``.
+    set 2 mm above the floor along its normal.  ``posture="sitting"`` (flat floor only): upright,
+    facing +x, seated 2 mm above the floor.  DrumStand: ``DRUM_POSTURE``.
     """
     data = mujoco.MjData(model)
+    if posture not in ("all_fours", "sitting"):
+        raise ValueError(f"posture: expected 'all_fours' or 'sitting', got {posture!r}")
     if isinstance(world, DrumStand):
         _set_posture_qpos(model, data, DRUM_POSTURE)
+    elif posture == "sitting":
+        if not isinstance(world, Flat):
+            raise ValueError("posture: sitting is placed on the flat floor only")
+        _place_sitting(model, data)
     elif isinstance(world, (Flat, Slope)):
         degrees = world.degrees if isinstance(world, Slope) else 0.0
         _place_all_fours(model, data, degrees)
@@ -518,6 +527,18 @@ def initial_state(model: mujoco.MjModel, world: World, settle: float = 0.0) -> m
     while data.time < settle:
         mujoco.mj_step(model, data)
     return data
+
+
+def _place_sitting(model, data) -> None:
+    from icub_cpg.robot.icub import POSTURES
+
+    data.qpos[:] = model.qpos0
+    _set_posture_qpos(model, data, POSTURES["sitting"])
+    data.qpos[3:7] = (0.0, 0.0, 0.0, 1.0)  # root x backward -> facing world +x, upright
+    data.qpos[0:3] = 0.0
+    mujoco.mj_kinematics(model, data)
+    dist = _lowest(model, data, np.array([0.0, 0.0, 1.0]), _robot_geoms(model))
+    data.qpos[2] = -dist + 0.002
 
 
 def _place_all_fours(model, data, degrees: float) -> None:

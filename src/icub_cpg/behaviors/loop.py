@@ -1,0 +1,72 @@
+"""The one control loop every behaviour runs in.
+
+sensors -> behaviour (manager + generator) -> safety layer -> actuators, at ``control_dt``
+(default 10 ms, i.e. 100 Hz); the simulated physics steps at its own 2 ms underneath.
+"""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Callable
+from typing import Protocol
+
+import numpy as np
+
+from icub_cpg.robot.protocol import Reading, Robot
+
+CONTROL_DT = 0.01
+"""Default control period (s): 100 Hz."""
+
+
+class Behavior(Protocol):
+    """A manager: reads sensors, sets primitive parameters, returns joint targets."""
+
+    def start(self, robot: Robot, reading: Reading) -> None:
+        """Called once before the first update."""
+        ...
+
+    def update(self, reading: Reading) -> np.ndarray:
+        """Joint position targets (rad) for all of ``robot.joint_names``."""
+        ...
+
+
+def run(
+    robot: Robot,
+    behavior: Behavior,
+    duration: float,
+    control_dt: float = CONTROL_DT,
+    progress: str | None = None,
+    on_tick: Callable[[Reading], bool | None] | None = None,
+) -> Reading:
+    """Run ``behavior`` on ``robot`` for ``duration`` s; returns the last reading.
+
+    ``progress``: a label for a progress bar on stderr (None: no bar).  ``on_tick(reading)``
+    is called every control period after the command; returning True stops the run early.
+    """
+    if not np.isfinite(duration) or duration < 0:
+        raise ValueError(f"duration: expected a non-negative number of seconds, got {duration!r}")
+    if not np.isfinite(control_dt) or not 1e-3 <= control_dt <= 0.05:
+        raise ValueError(f"control_dt: expected 0.001 to 0.05 s, got {control_dt!r}")
+    ticks = round(duration / control_dt)
+    reading = robot.read()
+    behavior.start(robot, reading)
+    bar = None
+    if progress is not None and ticks > 0:
+        from tqdm import tqdm
+
+        fmt = "{l_bar}{bar}| {n:.1f}/{total:.1f} sim s [{elapsed}]"
+        bar = tqdm(total=round(duration, 3), desc=progress, file=sys.stderr, mininterval=0.5,
+                   bar_format=fmt)  # fmt: skip
+    try:
+        for k in range(ticks):
+            robot.command(behavior.update(reading))
+            robot.advance(control_dt)
+            reading = robot.read()
+            if bar is not None and k % 10 == 9:
+                bar.update(10 * control_dt)
+            if on_tick is not None and on_tick(reading):
+                break
+    finally:
+        if bar is not None:
+            bar.close()
+    return reading

@@ -1,0 +1,106 @@
+"""The MuJoCo Robot backend: posture holding, determinism, sensor faults, pushes, kinematics."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import pytest
+
+from icub_cpg.behaviors.loop import run
+from icub_cpg.behaviors.posture import PostureHold
+from icub_cpg.robot.icub import JOINT_NAMES
+from icub_cpg.robot.protocol import Robot
+from icub_cpg.robot.safety import SafeRobot
+from icub_cpg.sim.robot import POSTURE_BANDS, SimRobot
+
+HANDS_AND_KNEES = ["l_hand", "l_lower_leg", "r_hand", "r_lower_leg"]
+
+
+def test_is_a_robot() -> None:
+    assert isinstance(SimRobot(), Robot)
+    assert isinstance(SafeRobot(SimRobot()), Robot)
+
+
+def test_all_fours_holds_ten_seconds_on_hands_and_knees() -> None:
+    robot = SimRobot(seed=1)
+    heights, contacts = [], []
+
+    def tick(reading) -> None:
+        heights.append(robot.torso_height())
+        contacts.append(robot.floor_contacts())
+
+    reading = run(SafeRobot(robot), PostureHold("all_fours"), 10.0, on_tick=tick)
+    lo, hi = POSTURE_BANDS["all_fours"]
+    after_settling = heights[100:]
+    assert lo <= min(after_settling) and max(after_settling) <= hi
+    assert max(after_settling) - min(after_settling) < 0.005  # steady within 5 mm
+    assert all(c == HANDS_AND_KNEES for c in contacts[100:])
+    assert all(f > 10.0 for f in reading.touch.values())
+    assert sum(reading.touch.values()) == pytest.approx(robot.info.total_mass * 9.81, rel=0.1)
+    assert robot.stayed_up("all_fours")
+
+
+def test_sitting_stays_up() -> None:
+    robot = SimRobot(posture="sitting")
+    run(SafeRobot(robot), PostureHold("sitting"), 5.0)
+    assert robot.stayed_up("sitting")
+    assert "root_link" in robot.floor_contacts()
+
+
+def _trajectory(seed: int) -> np.ndarray:
+    robot = SimRobot(seed=seed)
+    out = []
+    run(SafeRobot(robot), PostureHold("all_fours"), 1.0, on_tick=lambda r: out.append(r.q))
+    return np.array(out)
+
+
+def test_same_seed_same_trajectory() -> None:
+    a, b, c = _trajectory(5), _trajectory(5), _trajectory(6)
+    assert np.array_equal(a, b)
+    assert np.max(np.abs(a - c)) > 1e-3
+
+
+def test_touch_fault_reads_zero() -> None:
+    robot = SimRobot()
+    robot.advance(0.5)
+    assert robot.read().touch["left_leg"] > 10.0
+    robot.fail_touch(["left_leg"])
+    assert robot.read().touch["left_leg"] == 0.0
+    assert robot.read().touch["right_leg"] > 10.0
+    with pytest.raises(ValueError, match=r"^touch_fault:"):
+        robot.fail_touch(["tail"])
+
+
+def test_push_moves_the_base_sideways() -> None:
+    robot = SimRobot()
+    robot.command(robot.read().q)
+    robot.advance(0.5)
+    y0 = robot.read().base_pos[1]
+    # 60 N s over 0.1 s is 600 N, above the 324 N of static friction under the robot
+    robot.push(np.array([0.0, 60.0, 0.0]), at=robot.time + 0.01)
+    robot.advance(0.5)
+    assert robot.read().base_pos[1] - y0 > 0.01
+
+
+def test_kinematics_matches_the_simulated_pose() -> None:
+    robot = SimRobot(noise=0.0)
+    robot.advance(0.2)
+    reading = robot.read()
+    m, d = robot.model, robot.data
+    mujoco.mj_forward(m, d)  # after mj_step, xpos still holds the previous step's positions
+    root = m.body("root_link").id
+    R = d.xmat[root].reshape(3, 3)
+    for body in ("l_hand", "r_lower_leg", "head"):
+        world = d.xpos[m.body(body).id]
+        assert np.allclose(robot.kinematics.point(reading.q, body), R.T @ (world - d.xpos[root]),
+                           atol=1e-9)  # fmt: skip
+    q = reading.q.copy()
+    q[JOINT_NAMES.index("l_elbow")] += 0.3
+    assert not np.allclose(
+        robot.kinematics.point(q, "l_hand"), robot.kinematics.point(reading.q, "l_hand")
+    )
+
+
+def test_bad_command_shape_is_refused() -> None:
+    with pytest.raises(ValueError, match=r"^targets:"):
+        SimRobot().command(np.zeros(5))
