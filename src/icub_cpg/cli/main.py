@@ -93,9 +93,11 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--batch", type=int, default=1024, help="networks in the batch benchmark")
     b.set_defaults(func=cmd_bench)
 
-    from icub_cpg.cli import sim_commands
+    from icub_cpg.cli import crawl, drum, sim_commands
 
     sim_commands.register(sub)
+    crawl.register(sub)
+    drum.register(sub)
     return p
 
 

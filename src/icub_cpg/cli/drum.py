@@ -1,0 +1,9 @@
+"""``icub-cpg drum``: not written yet (this module registers nothing until it is)."""
+
+from __future__ import annotations
+
+import argparse
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add the ``drum`` command (nothing yet)."""

@@ -1,0 +1,1 @@
+"""Perception: camera images -> marker poses; contacts -> events."""
