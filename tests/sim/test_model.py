@@ -22,11 +22,11 @@ from icub_cpg.sim.model import (  # noqa: E402
     ALL_FOURS_POSTURE,
     JOINT_NAMES,
     LIMBS,
-    TOUCH_SENSORS,
     ModelInfo,
-    all_fours_state,
+    TouchReader,
     build_model,
 )
+from icub_cpg.sim.worlds import Flat, initial_state  # noqa: E402
 
 ROBOTS = ["iCubGazeboV2_5", "iCubGazeboV2_7"]
 
@@ -108,8 +108,6 @@ def test_model_info(robot):
     assert info.force_limits.shape == (32,)
     assert model.geom(info.floor_geom).name == "floor"
     assert info.torso_geoms and info.head_geoms
-    assert set(info.touch_adr) == set(LIMBS)
-    assert sorted(info.touch_adr.values()) == [0, 1, 2, 3]
     assert info.total_mass == pytest.approx(33.06, abs=0.05)
     for cam in ("left_eye", "right_eye", "track"):
         assert model.camera(cam).id >= 0
@@ -165,7 +163,7 @@ def test_floor_contact_for_all_links(robot):
 def test_all_fours_touch_sensors(settled):
     model, data = settled
     info = ModelInfo.from_model(model)
-    forces = {limb: data.sensordata[info.touch_adr[limb]] for limb in LIMBS}
+    forces = dict(zip(LIMBS, TouchReader(model)(data), strict=True))
     weight = info.total_mass * 9.81
     for limb in LIMBS:
         assert forces[limb] > 5.0, forces
@@ -186,16 +184,16 @@ _LIFT_JOINT = {
 @pytest.fixture(scope="module")
 def settled(robot):
     _, model = robot
-    return model, all_fours_state(model, settle=1.0)
+    return model, initial_state(model, Flat(), settle=1.0)
 
 
 @pytest.mark.parametrize("limb", LIMBS)
 def test_touch_pad_pressed_and_lifted(settled, limb):
-    """On all fours every pad is pressed; lifting one limb makes only that sensor read 0."""
+    """On all fours every limb is pressed; lifting one limb makes only its touch read 0 N."""
     model, data0 = settled
-    sid = {lb: model.sensor_adr[model.sensor(TOUCH_SENSORS[lb]).id] for lb in LIMBS}
-    for lb in LIMBS:
-        assert data0.sensordata[sid[lb]] > 0.0
+    touch = TouchReader(model)
+    k = LIMBS.index(limb)
+    assert np.all(touch(data0) > 0.0)
     qadr = model.jnt_qposadr[model.joint(_LIFT_JOINT[limb]).id]
     for delta in (-0.3, 0.3):
         data = mujoco.MjData(model)
@@ -203,16 +201,15 @@ def test_touch_pad_pressed_and_lifted(settled, limb):
         data.ctrl[:] = data0.ctrl
         data.qpos[qadr] += delta
         mujoco.mj_forward(model, data)
-        if data.sensordata[sid[limb]] == 0.0:
+        if touch(data)[k] == 0.0:
             break
-    assert data.sensordata[sid[limb]] == 0.0
-    for lb in LIMBS:
-        if lb != limb:
-            assert data.sensordata[sid[lb]] > 0.0
-    # whole robot lifted off the floor: all pads read 0
+    forces = touch(data)
+    assert forces[k] == 0.0
+    assert np.all(np.delete(forces, k) > 0.0)
+    # whole robot lifted off the floor: every limb reads 0
     data.qpos[2] += 0.2
     mujoco.mj_forward(model, data)
-    assert np.all(data.sensordata[list(sid.values())] == 0.0)
+    assert np.all(touch(data) == 0.0)
 
 
 def test_warm_cache_is_fast():

@@ -10,8 +10,9 @@ import pytest
 mujoco = pytest.importorskip("mujoco")
 pytest.importorskip("icub_models")
 
-from icub_cpg.sim.model import all_fours_state, build_model  # noqa: E402
+from icub_cpg.sim.model import build_model  # noqa: E402
 from icub_cpg.sim.render import VideoRecorder, eye_image, renderer_available  # noqa: E402
+from icub_cpg.sim.worlds import Flat, initial_state  # noqa: E402
 
 OK, WHY = renderer_available()
 pytestmark = pytest.mark.skipif(not OK, reason=f"no offscreen renderer: {WHY}")
@@ -22,7 +23,7 @@ def scene(tmp_path_factory):
     mp = pytest.MonkeyPatch()
     mp.setenv("ICUB_CPG_CACHE", str(tmp_path_factory.mktemp("icub_cache")))
     model = build_model()
-    yield model, all_fours_state(model)
+    yield model, initial_state(model, Flat())
     mp.undo()
 
 

@@ -12,6 +12,7 @@ mujoco = pytest.importorskip("mujoco")
 pytest.importorskip("icub_models")
 pytest.importorskip("cv2")
 
+from icub_cpg.sim.model import TouchReader  # noqa: E402
 from icub_cpg.sim.worlds import (  # noqa: E402
     DEFAULT_DRUMS,
     Drum,
@@ -79,8 +80,7 @@ def test_all_fours_on_slope_rests(degrees):
     world = Slope(degrees)
     model = build_world(world)
     data = initial_state(model, world, settle=1.0)
-    touch = [data.sensordata[model.sensor_adr[model.sensor(f"touch_{lb}").id]]
-             for lb in ("left_arm", "right_arm", "left_leg", "right_leg")]  # fmt: skip
+    touch = TouchReader(model)(data)
     assert min(touch) > 5.0, touch
     n = floor_normal(model)
     assert 0.25 < float(data.qpos[0:3] @ n) < 0.5  # torso height above the plane

@@ -2,13 +2,25 @@
 
 Behaviours talk to a :class:`Robot` and to nothing else: MuJoCo today, a YARP backend for the
 real iCub later.  Arrays are in the order of ``Robot.joint_names``; SI units, radians.
+
+Optional capabilities (a backend offers them or not; a behaviour that needs one looks for it on
+the robot and, through wrappers such as ``SafeRobot``, on the wrapped ``robot.robot``):
+
+* :class:`Eyes`: ``image(camera)`` -> RGB array and ``camera_info(camera)`` -> :class:`CameraInfo`
+  (pinhole intrinsics and where the camera sits on the body).
+* :class:`Instruments`: ``drum_kit()`` -> the :class:`DrumInfo` of each drum and pedal (what the
+  user tells the robot about the kit: names, nominal positions, marker ids and sizes).
+* Hits: a backend with drums puts ``extra["hits"]`` in every :class:`Reading`: a list of
+  :class:`Hit` (drum, time, part) heard since the previous read, in time order.
+* :class:`Kinematics` may also offer ``pose(q, frame)`` and ``solve(frame, target, q0, joints)``
+  (inverse kinematics); see :class:`InverseKinematics`.
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Protocol, runtime_checkable
+from typing import NamedTuple, Protocol, runtime_checkable
 
 import numpy as np
 
@@ -39,6 +51,111 @@ class Kinematics(Protocol):
         """Position (m) of ``offset`` (in ``frame``'s coordinates) with joint angles ``q``,
         expressed in the root link's frame."""
         ...
+
+
+@runtime_checkable
+class InverseKinematics(Protocol):
+    """Optional extras of a :class:`Kinematics`: frame poses and inverse kinematics."""
+
+    def pose(self, q: np.ndarray, frame: str) -> tuple[np.ndarray, np.ndarray]:
+        """Position (m) and 3x3 rotation of ``frame`` in the root link's frame."""
+        ...
+
+    def solve(
+        self, frame: str, target: np.ndarray, q0: np.ndarray, joints: Sequence[str]
+    ) -> np.ndarray:
+        """Joint angles (every joint; those not in ``joints`` keep their ``q0`` value) that put
+        ``frame``'s origin at ``target`` (root frame, m), or as close as the limits allow."""
+        ...
+
+
+class Hit(NamedTuple):
+    """A drum or pedal hit: a contact force onset above the backend's threshold.
+
+    ``time`` is the backend's clock (s) at the onset; ``part`` is the body part whose contact
+    produced it when the backend can tell (``left_arm``, ..., ``right_leg``), else None.
+    """
+
+    drum: str
+    time: float
+    part: str | None = None
+
+
+@dataclass(frozen=True)
+class CameraInfo:
+    """A pinhole camera on the body.
+
+    ``width`` x ``height`` pixels, vertical field of view ``fovy`` (rad), square pixels, the
+    principal point at the image centre.  The camera sits on link ``frame`` at ``pos`` (m, in
+    that link's coordinates) with ``rot`` (3x3, columns = the camera's axes in the link's
+    coordinates, OpenCV convention: x right, y down, z along the optical axis).
+    """
+
+    width: int
+    height: int
+    fovy: float
+    frame: str
+    pos: np.ndarray
+    rot: np.ndarray
+
+    @property
+    def matrix(self) -> np.ndarray:
+        """The 3x3 intrinsic matrix K."""
+        f = 0.5 * self.height / np.tan(0.5 * self.fovy)
+        return np.array([[f, 0.0, 0.5 * self.width], [0.0, f, 0.5 * self.height], [0, 0, 1.0]])
+
+
+@dataclass(frozen=True)
+class DrumInfo:
+    """One drum or pedal of the kit, as the robot is told about it.
+
+    ``pos``: nominal centre of the head (drums) or of the pedal's top (pedals), root frame (m).
+    ``marker_id``: its ArUco marker (DICT_4X4_50), a square of side ``marker_size`` (m) whose
+    centre is ``marker_offset`` (m, root frame axes) from ``pos``; ``radius`` (m) of the head
+    (drums) or half the pedal's width.
+    """
+
+    name: str
+    kind: str
+    pos: np.ndarray
+    radius: float
+    marker_id: int
+    marker_size: float
+    marker_offset: np.ndarray = field(default_factory=lambda: np.zeros(3))
+
+
+@runtime_checkable
+class Eyes(Protocol):
+    """Optional: cameras a behaviour can look through."""
+
+    def image(self, camera: str) -> np.ndarray:
+        """An RGB image (height, width, 3), uint8, of ``camera`` now."""
+        ...
+
+    def camera_info(self, camera: str) -> CameraInfo:
+        """Intrinsics and mounting of ``camera``."""
+        ...
+
+
+@runtime_checkable
+class Instruments(Protocol):
+    """Optional: the drum kit in front of the robot."""
+
+    def drum_kit(self) -> tuple[DrumInfo, ...]:
+        """Every drum and pedal, nominal positions in the root frame."""
+        ...
+
+
+def capability(robot: object, name: str) -> object | None:
+    """``robot``'s method ``name``, looked for through wrappers (``robot.robot``); else None."""
+    seen = 0
+    while robot is not None and seen < 8:
+        fn = getattr(robot, name, None)
+        if callable(fn):
+            return fn
+        robot = getattr(robot, "robot", None)
+        seen += 1
+    return None
 
 
 @runtime_checkable

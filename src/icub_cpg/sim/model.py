@@ -56,11 +56,13 @@ above), noslip (stops creep too but costs ~40 %).
   tree (fixed links merged) and between any bodies that overlap at the zero posture.  Distant
   limbs (e.g. hands vs thighs/shins, left vs right leg) still collide.  All links keep floor
   contact.
-* Touch pads: a box collision geom plus a slightly thicker ``touch`` site on each palm
-  (0.05 x 0.08 m, on ``l_hand``/``r_hand``) and on the front of each shin below the knee
-  (0.02 x 0.17 m, on ``l_lower_leg``/``r_lower_leg``).  Sensors ``touch_left_arm``,
-  ``touch_right_arm``, ``touch_left_leg``, ``touch_right_leg``.  The pad faces are those
-  facing the floor in the all-fours posture ``ALL_FOURS_POSTURE``.
+* Touch pads: a box collision geom on each palm (0.05 x 0.08 m, on ``l_hand``/``r_hand``)
+  and on the front of each shin below the knee (0.02 x 0.17 m, on ``l_lower_leg``/
+  ``r_lower_leg``), placed on the faces that point down in ``PAD_REFERENCE_POSTURE``, with
+  MuJoCo ``touch`` sensors ``touch_left_arm`` ... ``touch_right_leg`` on pad-sized sites.
+  The Robot backend (``sim/robot.py``) reports as each limb's touch the ground reaction of
+  the whole hand or shin instead: in the crawling posture a loaded hand also meets the
+  ground with its edge, where the pad sensor read 0 N.
 * Cameras: the URDF has no eye links (``head_without_eyes`` configuration), so ``left_eye`` and
   ``right_eye`` are attached to the ``head`` link, 0.034 m left/right of the mid-plane (iCub eye
   baseline 68 mm), 0.10 m above the head frame origin, just in front of the face, looking
@@ -86,11 +88,11 @@ from icub_cpg.robot.icub import JOINT_NAMES, LIMBS, POSTURES, urdf_joint_limits,
 
 __all__ = [
     "ALL_FOURS_POSTURE",
+    "DISTAL_BODIES",
     "JOINT_NAMES",
     "LIMBS",
-    "TOUCH_SENSORS",
     "ModelInfo",
-    "all_fours_state",
+    "TouchReader",
     "build_model",
     "cache_dir",
     "model_key",
@@ -99,7 +101,7 @@ __all__ = [
     "urdf_path",
 ]
 
-BUILDER_VERSION = "2"
+BUILDER_VERSION = "6"
 TIMESTEP = 2e-3
 IMPRATIO = 100.0
 EFFORT_CAP = 40.0
@@ -107,7 +109,8 @@ EFFORT_PLACEHOLDER_MIN = 1000.0  # URDF efforts at or above this (or <= 0) are p
 FLOOR_FRICTION = (1.0, 0.005, 0.0001)
 EXCLUDE_TREE_DISTANCE = 2
 
-TOUCH_SENSORS: dict[str, str] = {limb: f"touch_{limb}" for limb in LIMBS}
+DISTAL_BODIES: tuple[str, ...] = ("l_hand", "r_hand", "l_lower_leg", "r_lower_leg")
+"""The segment whose ground reaction is each limb's touch reading (LIMBS order)."""
 _PAD_BODY = {
     "left_arm": "l_hand", "right_arm": "r_hand",
     "left_leg": "l_lower_leg", "right_leg": "r_lower_leg",
@@ -116,8 +119,19 @@ HAND_PAD_SIZE = (0.05, 0.08)  # across palm, along fingers [m]
 KNEE_PAD_SIZE = (0.02, 0.17)  # across shin, along shin [m]
 PAD_THICKNESS = 0.01
 
-# All-fours posture of the 2010 crawling controller (rad); within the URDF limits.
+# The all-fours posture the robot is placed in (rad); within the URDF limits.
 ALL_FOURS_POSTURE: dict[str, float] = dict(POSTURES["all_fours"])
+# The pads are fixed to the body: they are placed once, on the faces that point down in the
+# 2010 crawling code's all-fours posture, whatever posture the robot is later put in.
+PAD_REFERENCE_POSTURE: dict[str, float] = {
+    **{f"{s}_shoulder_pitch": -1.2 for s in "lr"},
+    **{f"{s}_shoulder_roll": 0.35 for s in "lr"},
+    **{f"{s}_shoulder_yaw": 0.26 for s in "lr"},
+    **{f"{s}_elbow": 0.42 for s in "lr"},
+    **{f"{s}_hip_pitch": 1.4 for s in "lr"},
+    **{f"{s}_hip_roll": 0.4 for s in "lr"},
+    **{f"{s}_knee": -2.0 for s in "lr"},
+}
 # root_link orientation with the trunk horizontal, belly down, head towards world +x.
 ALL_FOURS_ROOT_QUAT = (0.0, np.sqrt(0.5), 0.0, np.sqrt(0.5))
 
@@ -347,7 +361,7 @@ def _build_spec(name: str) -> tuple[mujoco.MjSpec, dict]:
     # --- touch pads: face is the one pointing down in the all-fours posture
     model1 = spec.compile()
     data1 = mujoco.MjData(model1)
-    _set_qpos(model1, data1, ALL_FOURS_POSTURE, ALL_FOURS_ROOT_QUAT)
+    _set_qpos(model1, data1, PAD_REFERENCE_POSTURE, ALL_FOURS_ROOT_QUAT)
     mujoco.mj_kinematics(model1, data1)
     for limb, body in _PAD_BODY.items():
         b = model1.body(body).id
@@ -383,16 +397,6 @@ def _build_spec(name: str) -> tuple[mujoco.MjSpec, dict]:
             name=f"pad_{limb}", type=mujoco.mjtGeom.mjGEOM_BOX,
             size=[across / 2, along / 2, PAD_THICKNESS / 2], pos=pad_center, quat=pquat,
             rgba=[0.2, 0.6, 1.0, 1.0], density=0.0, group=2,
-        )  # fmt: skip
-        sb.add_site(
-            name=f"site_{limb}", type=mujoco.mjtGeom.mjGEOM_BOX,
-            size=[across / 2 + 0.002, along / 2 + 0.002, PAD_THICKNESS],
-            pos=pad_center + normal * (PAD_THICKNESS / 2), quat=pquat,
-            rgba=[0.2, 1.0, 0.2, 0.3],
-        )  # fmt: skip
-        spec.add_sensor(
-            name=TOUCH_SENSORS[limb], type=mujoco.mjtSensor.mjSENS_TOUCH,
-            objtype=mujoco.mjtObj.mjOBJ_SITE, objname=f"site_{limb}",
         )  # fmt: skip
 
     # --- cameras on the head (forward = +z_head, up = +y_head, left = +x_head)
@@ -518,38 +522,35 @@ def set_posture(model: mujoco.MjModel, data: mujoco.MjData, posture: dict[str, f
         data.ctrl[model.actuator(name).id] = val
 
 
-def all_fours_state(model: mujoco.MjModel, settle: float = 0.0) -> mujoco.MjData:
-    """MjData with the robot on all fours on the floor (optionally simulated ``settle`` s)."""
-    data = mujoco.MjData(model)
-    _set_qpos(model, data, ALL_FOURS_POSTURE, ALL_FOURS_ROOT_QUAT)
-    for i in range(model.nu):
-        data.ctrl[i] = data.qpos[model.jnt_qposadr[model.actuator_trnid[i, 0]]]
-    mujoco.mj_kinematics(model, data)
-    zmin = _lowest_point(model, data)
-    data.qpos[2] = -zmin + 0.002
-    mujoco.mj_forward(model, data)
-    while data.time < settle:
-        mujoco.mj_step(model, data)
-    return data
+class TouchReader:
+    """Each limb's touch in newtons: the normal force between its distal segment (hand or
+    shin, pad included) and anything that is not the robot (floor, slope, obstacles)."""
 
+    def __init__(self, model: mujoco.MjModel) -> None:
+        self.segment_limb = np.full(model.ngeom, -1)
+        for k, body in enumerate(DISTAL_BODIES):
+            self.segment_limb[model.geom_bodyid == model.body(body).id] = k
+        root = model.body("root_link").id
+        self.is_robot = model.body_rootid[model.geom_bodyid] == root
+        if model.opt.cone != mujoco.mjtCone.mjCONE_ELLIPTIC:
+            raise ValueError("TouchReader needs the elliptic friction cone")
 
-def _lowest_point(model: mujoco.MjModel, data: mujoco.MjData) -> float:
-    """Lowest z of the robot's collision geoms (approximate for boxes via corners)."""
-    zmin = np.inf
-    corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
-    for g in range(model.ngeom):
-        if model.geom_bodyid[g] == 0 or model.geom_contype[g] == 0:
-            continue
-        t, size = model.geom_type[g], model.geom_size[g]
-        pos, mat = data.geom_xpos[g], data.geom_xmat[g].reshape(3, 3)
-        if t == mujoco.mjtGeom.mjGEOM_BOX:
-            z = (corners * size) @ mat.T + pos
-            zmin = min(zmin, z[:, 2].min())
-        elif t == mujoco.mjtGeom.mjGEOM_CAPSULE:
-            zmin = min(zmin, pos[2] - abs(mat[2, 2]) * size[1] - size[0])
-        elif t == mujoco.mjtGeom.mjGEOM_SPHERE:
-            zmin = min(zmin, pos[2] - size[0])
-    return float(zmin)
+    def __call__(self, data: mujoco.MjData) -> np.ndarray:
+        """Shape (4,), LIMBS order."""
+        out = np.zeros(4)
+        if data.ncon == 0:
+            return out
+        geom = data.contact.geom
+        adr = data.contact.efc_address
+        limb = self.segment_limb[geom]
+        robot = self.is_robot[geom]
+        side0 = (limb[:, 0] >= 0) & ~robot[:, 1]
+        side1 = (limb[:, 1] >= 0) & ~robot[:, 0]
+        idx = np.where(side0, limb[:, 0], np.where(side1, limb[:, 1], -1))
+        ok = (idx >= 0) & (adr >= 0)
+        # with elliptic cones the first constraint row of a contact is its normal force
+        np.add.at(out, idx[ok], data.efc_force[adr[ok]])
+        return out
 
 
 @dataclass(frozen=True)
@@ -565,7 +566,6 @@ class ModelInfo:
     floor_geom: int
     torso_geoms: tuple[int, ...]  # collision geoms of root_link, torso_1/2 and chest
     head_geoms: tuple[int, ...]  # collision geoms of head
-    touch_adr: dict[str, int]  # limb -> index into data.sensordata
     total_mass: float
 
     @classmethod
@@ -595,8 +595,5 @@ class ModelInfo:
             floor_geom=model.geom("floor").id,
             torso_geoms=col_geoms(["root_link", "torso_1", "torso_2", "chest"]),
             head_geoms=col_geoms(["head"]),
-            touch_adr={
-                limb: int(model.sensor_adr[model.sensor(TOUCH_SENSORS[limb]).id]) for limb in LIMBS
-            },
             total_mass=float(model.body_subtreemass[0]),
         )

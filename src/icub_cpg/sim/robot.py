@@ -15,11 +15,12 @@ import mujoco
 import numpy as np
 
 from icub_cpg.robot.icub import JOINT_NAMES, LIMBS, urdf_joint_limits
-from icub_cpg.robot.protocol import Reading
-from icub_cpg.sim.model import ModelInfo
-from icub_cpg.sim.worlds import Flat, World, build_world, initial_state
+from icub_cpg.robot.protocol import CameraInfo, DrumInfo, Hit, Reading
+from icub_cpg.sim.model import ModelInfo, TouchReader
+from icub_cpg.sim.worlds import DrumStand, Flat, World, build_world, initial_state
 
 TORSO_BODIES = ("root_link", "torso_1", "torso_2", "chest")
+
 POSTURE_BANDS: dict[str, tuple[float, float]] = {"all_fours": (0.30, 0.46), "sitting": (0.12, 0.30)}
 """Root-link height bands (m above the floor) of a robot that stays up in each posture: all
 fours settles at 0.380 m, sitting at 0.178 m (measured on the flat floor)."""
@@ -34,20 +35,70 @@ class SimKinematics:
         self.data = mujoco.MjData(model)
         self.qpos_adr = qpos_adr
         self.free = model.jnt_type[0] == mujoco.mjtJoint.mjJNT_FREE
+        self._ik = None
+        self.last_error = float("nan")  # remaining distance (m) of the last solve()
+
+    def _qpos(self, q: np.ndarray) -> np.ndarray:
+        qpos = self.model.qpos0.copy()
+        if self.free:
+            qpos[0:7] = [0, 0, 0, 1, 0, 0, 0]
+        qpos[self.qpos_adr] = q
+        return qpos
+
+    def _frame(self, frame: str) -> tuple[np.ndarray, np.ndarray]:
+        """World pose (position, rotation) of a body, site or geom in ``self.data``."""
+        m, d = self.model, self.data
+        if mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, frame) >= 0:
+            b = m.body(frame).id
+            return d.xpos[b], d.xmat[b].reshape(3, 3)
+        if mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, frame) >= 0:
+            s = m.site(frame).id
+            return d.site_xpos[s], d.site_xmat[s].reshape(3, 3)
+        if mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, frame) >= 0:
+            g = m.geom(frame).id
+            return d.geom_xpos[g], d.geom_xmat[g].reshape(3, 3)
+        raise ValueError(f"frame: no body, site or geom called {frame!r}")
 
     def point(self, q: np.ndarray, frame: str, offset: np.ndarray | None = None) -> np.ndarray:
-        d = self.data
-        d.qpos[:] = self.model.qpos0
-        if self.free:
-            d.qpos[0:7] = [0, 0, 0, 1, 0, 0, 0]
-        d.qpos[self.qpos_adr] = q
-        mujoco.mj_kinematics(self.model, d)
-        b = self.model.body(frame).id
-        root = self.model.body("root_link").id
+        pos, rot = self.pose(q, frame)
         off = np.zeros(3) if offset is None else np.asarray(offset, float)
-        world = d.xpos[b] + d.xmat[b].reshape(3, 3) @ off
+        return pos + rot @ off
+
+    def pose(self, q: np.ndarray, frame: str) -> tuple[np.ndarray, np.ndarray]:
+        """Position (m) and rotation matrix of ``frame`` (a body, site or geom) in the root
+        link's frame, with joint angles ``q``."""
+        d = self.data
+        d.qpos[:] = self._qpos(q)
+        mujoco.mj_kinematics(self.model, d)
+        pos, rot = self._frame(frame)
+        root = self.model.body("root_link").id
         R = d.xmat[root].reshape(3, 3)
-        return R.T @ (world - d.xpos[root])
+        return R.T @ (pos - d.xpos[root]), R.T @ rot
+
+    def solve(
+        self,
+        frame: str,
+        target: np.ndarray,
+        q0: np.ndarray,
+        joints: Sequence[str],
+        tol: float = 2e-4,
+    ) -> np.ndarray:
+        """Joint angles (all joints, ``q0`` except ``joints``) putting ``frame`` at ``target``
+        (root frame, m), by :class:`icub_cpg.sim.ik.PointIK` (mink); the closest reachable point
+        within the joint limits when ``target`` is out of reach."""
+        from icub_cpg.sim.ik import PointIK
+
+        if self._ik is None:
+            self._ik = PointIK(self.model)
+        d = self.data
+        d.qpos[:] = self._qpos(np.asarray(q0, float))
+        mujoco.mj_kinematics(self.model, d)
+        root = self.model.body("root_link").id
+        R, p = d.xmat[root].reshape(3, 3), d.xpos[root]
+        world = p + R @ np.asarray(target, dtype=float)
+        res = self._ik.solve(frame, world, d.qpos.copy(), joints, tol=tol)
+        self.last_error = res.error
+        return res.qpos[self.qpos_adr].copy()
 
 
 class SimRobot:
@@ -80,7 +131,7 @@ class SimRobot:
             mujoco.mj_forward(self.model, self.data)
         self._vel = urdf_joint_limits(model).velocity.copy()
         self._kin = SimKinematics(self.model, self.info.qpos_adr)
-        self._touch_adr = np.array([self.info.touch_adr[limb] for limb in LIMBS])
+        self._touch = TouchReader(self.model)
         self._faulty: set[str] = set()
         self._hooks: list[Callable[[mujoco.MjData], None]] = []
         self._push: tuple[float, float, np.ndarray] | None = None
@@ -91,6 +142,11 @@ class SimRobot:
         self._floor = floor
         self._torso_ids = {self.model.body(b).id for b in TORSO_BODIES}
         self._head_ids = {self.model.body(b).id for b in HEAD_BODIES}
+        self._hits: list[Hit] = []
+        self.hit_log: list[Hit] = []
+        self.hit_detector = None
+        if isinstance(self.world, DrumStand):
+            self._setup_drums()
 
     # ---------------------------------------------------------------- Robot protocol
     @property
@@ -111,7 +167,7 @@ class SimRobot:
 
     def read(self) -> Reading:
         d = self.data
-        sens = d.sensordata[self._touch_adr]
+        sens = self.touch_forces()
         touch = {
             limb: (0.0 if limb in self._faulty else float(f))
             for limb, f in zip(LIMBS, sens, strict=True)
@@ -126,7 +182,14 @@ class SimRobot:
             touch=touch,
             base_pos=pos,
             base_quat=quat,
+            extra=self._read_extra(),
         )
+
+    def _read_extra(self) -> dict[str, object]:
+        if self.hit_detector is None:
+            return {}
+        hits, self._hits = self._hits, []
+        return {"hits": hits}
 
     def command(self, targets: np.ndarray) -> None:
         t = np.asarray(targets, dtype=float)
@@ -147,6 +210,117 @@ class SimRobot:
                 hook(d)
             if self._video is not None:
                 self._video.maybe_capture(d)
+
+    # ---------------------------------------------------------------- drums (DrumStand only)
+    HIT_THRESHOLD = 1.0
+    """Force (N) whose upward crossing on a drum head or pedal top is a hit."""
+    HIT_MASK = 0.03
+    """Retrigger mask (s): a drum ignores onsets this soon after its previous hit, as an
+    electronic drum module does (the stick's rebound chatter within one stroke)."""
+
+    def _setup_drums(self) -> None:
+        from icub_cpg.sim.worlds import HitDetector
+
+        m = self.model
+        self.hit_detector = HitDetector(m, threshold=self.HIT_THRESHOLD)
+        self._last_hit = dict.fromkeys(self.hit_detector.names, -np.inf)
+        self._shell = {m.geom(f"{n}_shell").id: n for n in self.hit_detector.names}
+        part_of = {"l": "left", "r": "right"}
+        self._geom_part: dict[int, str] = {}
+        for g in range(m.ngeom):
+            body = m.body(m.geom_bodyid[g]).name
+            for limb in LIMBS:
+                root = {"left_arm": "l_", "right_arm": "r_", "left_leg": "l_", "right_leg": "r_"}
+                kind = "arm" if limb.endswith("arm") else "leg"
+                arm_bodies = ("shoulder", "upper_arm", "elbow", "forearm", "wrist", "hand")
+                leg_bodies = ("hip", "upper_leg", "lower_leg", "ankle", "foot")
+                names = arm_bodies if kind == "arm" else leg_bodies
+                side = part_of[body[0]] if body[:2] in ("l_", "r_") else ""
+                if body.startswith(root[limb]) and limb.startswith(side) and side:
+                    if any(b in body for b in names):
+                        self._geom_part[g] = limb
+        self._hooks.append(self._detect_hits)
+
+    def _detect_hits(self, d: mujoco.MjData) -> None:
+        det = self.hit_detector
+        for name, t, _force in det.update(d):
+            if t - self._last_hit[name] < self.HIT_MASK:
+                continue
+            self._last_hit[name] = t
+            hit = Hit(name, t, self._hit_part(d, name))
+            self._hits.append(hit)
+            self.hit_log.append(hit)
+
+    def _hit_part(self, d: mujoco.MjData, drum: str) -> str | None:
+        """The body part in contact with ``drum``'s shell (largest normal force), if any."""
+        best, part = 0.0, None
+        force = np.zeros(6)
+        for i, c in enumerate(d.contact[: d.ncon]):
+            for a, b in ((c.geom1, c.geom2), (c.geom2, c.geom1)):
+                if self._shell.get(a) == drum and b in self._geom_part:
+                    mujoco.mj_contactForce(self.model, d, i, force)
+                    if force[0] > best:
+                        best, part = force[0], self._geom_part[b]
+        return part
+
+    def drum_kit(self) -> tuple[DrumInfo, ...]:
+        """The drums and pedals of the DrumStand, nominal positions in the root frame."""
+        from icub_cpg.sim.worlds import marker_offset, marker_size
+
+        if not isinstance(self.world, DrumStand):
+            return ()
+        q = self.data.qpos[self.info.qpos_adr]
+        out = []
+        for dr in self.world.drums:
+            pos = self._kin.point(q, dr.name)  # mocap body: its start position
+            radius = dr.radius if dr.kind == "drum" else 0.05
+            root = self.model.body("root_link").id
+            R = self.data.xmat[root].reshape(3, 3)
+            off = R.T @ marker_offset(dr) if dr.kind == "drum" else np.zeros(3)
+            out.append(DrumInfo(dr.name, dr.kind, pos, radius, dr.marker_id, marker_size(dr), off))
+        return tuple(out)
+
+    def move_drum(self, name: str, dx: float, dy: float, dz: float = 0.0) -> None:
+        """Slide drum/pedal ``name`` by (dx, dy, dz) m in the world (see ``worlds.move_drum``)."""
+        from icub_cpg.sim.worlds import move_drum
+
+        move_drum(self.model, self.data, name, dx, dy, dz)
+
+    def drum_position(self, name: str) -> np.ndarray:
+        """True centre of a drum head / pedal top now, in the root frame (ground truth)."""
+        m, d = self.model, self.data
+        root = m.body("root_link").id
+        R = d.xmat[root].reshape(3, 3)
+        mid = m.body_mocapid[m.body(name).id]
+        return R.T @ (d.mocap_pos[mid] - d.xpos[root])
+
+    # ---------------------------------------------------------------- eyes
+    def image(self, camera: str = "left_eye", width: int = 320, height: int = 240) -> np.ndarray:
+        """RGB image (height, width, 3) of an eye camera (``left_eye``/``right_eye``) now."""
+        from icub_cpg.sim.render import eye_image
+
+        if camera not in ("left_eye", "right_eye"):
+            raise ValueError(f"camera: expected left_eye or right_eye, got {camera!r}")
+        return eye_image(self.model, self.data, camera[: -len("_eye")], width, height)
+
+    def camera_info(self, camera: str = "left_eye", width: int = 320,
+                    height: int = 240) -> CameraInfo:  # fmt: skip
+        """Intrinsics of an eye camera and its pose on the ``head`` link (OpenCV axes)."""
+        m = self.model
+        cid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_CAMERA, camera)
+        if cid < 0:
+            raise ValueError(f"camera: no camera called {camera!r}")
+        body = m.body(m.cam_bodyid[cid]).name
+        rot = np.zeros(9)
+        mujoco.mju_quat2Mat(rot, m.cam_quat[cid])
+        # MuJoCo cameras look along -z with y up; OpenCV's look along +z with y down
+        rot_cv = rot.reshape(3, 3) @ np.diag([1.0, -1.0, -1.0])
+        return CameraInfo(width=width, height=height, fovy=float(np.radians(m.cam_fovy[cid])),
+                          frame=body, pos=m.cam_pos[cid].copy(), rot=rot_cv)  # fmt: skip
+
+    def touch_forces(self) -> np.ndarray:
+        """Normal force (N) between each limb's hand or shin and the world, LIMBS order."""
+        return self._touch(self.data)
 
     # ---------------------------------------------------------------- simulation extras
     @property

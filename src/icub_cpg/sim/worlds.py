@@ -7,7 +7,7 @@ world)`` an ``MjData`` with the robot placed.
 * ``Flat(objects=())``: the robot model's plane floor, sliding friction 1.0 (torsional 0.005,
   rolling 0.0001, ``condim`` 3; see ``model.FLOOR_FRICTION``).
 * ``Slope(degrees, objects=())``: the same floor rotated about world y so that the height grows
-  along +x (the crawling direction of ``model.all_fours_state``) for ``degrees`` > 0 (uphill).
+  along +x (the crawling direction of ``initial_state``) for ``degrees`` > 0 (uphill).
   Range [-20, 20] deg.  The floor normal is ``(-sin a, 0, cos a)``.
 * ``Obstacle`` / ``Target``: static box or cylinder standing on the floor at ``pos`` (x, y), with
   an ArUco marker (``cv2.aruco`` DICT_4X4_50, id ``marker_id``) on its top and sides.  The
@@ -26,15 +26,30 @@ world)`` an ``MjData`` with the robot placed.
   ``root_link`` origin, x forward, y left, z up; z is the top of the head):
 
   =======  ==================================  ==========================================
-  name     head centre (x, y, z) rel. root [m]  reached by (IK error, joints within limits)
+  name     head centre (x, y, z) rel. root [m]  reached by
   =======  ==================================  ==========================================
-  snare    (0.50, +0.14, -0.12), r 0.11         both sticks (< 0.1 mm); pressing verified
-  tom      (0.50, -0.14, -0.06), r 0.10         both sticks (< 0.1 mm); pressing verified
-  crash    (0.56, +0.30, +0.10), r 0.08         both sticks kinematically (< 0.1 mm)
-  ride     (0.56, -0.30, +0.10), r 0.08         both sticks kinematically (< 0.1 mm)
-  hihat    pedal 3 cm under the left sole       left ankle/knee
-  bass     pedal 3 cm under the right sole      right ankle/knee
+  snare    (0.60, -0.10, -0.05), r 0.08         both sticks with the 4 drumming arm joints
+  tom      (0.60, +0.10, -0.05), r 0.075        both sticks with the 4 drumming arm joints
+  crash    (0.56, +0.30, +0.10), r 0.08         left stick (4 joints), both with the wrists
+  ride     (0.56, -0.30, +0.10), r 0.08         right stick (4 joints), both with the wrists
+  hihat    pedal 3 cm under the left sole       left hip/knee
+  bass     pedal 3 cm under the right sole      right hip/knee
   =======  ==================================  ==========================================
+
+  Snare and tom sit where the stick tips get with shoulder pitch/roll/yaw and elbow only (the
+  seed's 4 drumming joints per arm, wrists held): 8 cm above and 4 cm below either head are
+  reached by both arms within 0.1 mm by ``mink`` IK (``sim/ik.py``), so a stroke can run through
+  the head.  (The first layout, snare/tom at x = 0.50 and r 0.10-0.11, needed the wrists.)
+  ``move_drum(..., dz=)`` also slides a drum up or down its stand.  Sites ``sole_left`` /
+  ``sole_right`` mark the centre of each sole's lower face (the point that presses a pedal).
+  A drum's marker is a card (visual-only box ``<name>_marker``) standing on the far rim, tilted
+  to face the robot's eyes: a square of side ``MARKER_RATIO * radius`` inside a white border,
+  its centre ``marker_offset(drum)`` from the head centre; the shells are plain.  (The first
+  version textured the shell: the cube texture's top face put the marker's corners on the rim
+  against the marker images on the side, and the 320x240 eyes found it in few frames; a sticker
+  on the head was hidden by the hands and sticks hovering over it in most frames.)
+  The wrist actuators of the drum stand are stiffer (``WRIST_KP``) than on the floor model:
+  the hands hold the sticks, and a 20 N m/rad wrist let a stick tip bounce by centimetres.
 
   The root is at (0, 0, ``root_height`` = 0.6) and faces +x.  Reachability: ``reach_samples``
   samples the 7 arm joints uniformly within their limits and computes the stick tips with
@@ -79,6 +94,7 @@ __all__ = [
     "drum_forces",
     "floor_normal",
     "initial_state",
+    "marker_size",
     "move_drum",
     "reach_ik",
     "reach_samples",
@@ -87,6 +103,7 @@ __all__ = [
 
 WORLD_VERSION = "1"
 MAX_SLOPE_DEG = 20.0
+REST_S = 2.0  # physics run by initial_state so that a floor robot starts at rest
 ARUCO_DICT = "DICT_4X4_50"
 ARUCO_IDS = 50
 
@@ -226,8 +243,8 @@ class Drum:
 
 
 DEFAULT_DRUMS: tuple[Drum, ...] = (
-    Drum("snare", pos=(0.50, 0.14, -0.12), radius=0.11, depth=0.12, marker_id=10),
-    Drum("tom", pos=(0.50, -0.14, -0.06), radius=0.10, depth=0.10, marker_id=11),
+    Drum("snare", pos=(0.60, -0.10, -0.05), radius=0.08, depth=0.10, marker_id=10),
+    Drum("tom", pos=(0.60, 0.10, -0.05), radius=0.075, depth=0.10, marker_id=11),
     Drum("crash", pos=(0.56, 0.30, 0.10), radius=0.08, depth=0.02, marker_id=12),
     Drum("ride", pos=(0.56, -0.30, 0.10), radius=0.08, depth=0.02, marker_id=13),
     Drum("hihat", kind="pedal", foot="left", marker_id=14),
@@ -244,8 +261,23 @@ for _s in "lr":
         f"{_s}_elbow": 1.3, f"{_s}_wrist_prosup": 0.0, f"{_s}_wrist_pitch": 0.0,
         f"{_s}_wrist_yaw": 0.0,
     })  # fmt: skip
+# Start posture on the stand: DRUM_POSTURE with the forearms raised, sticks ~15 cm above the
+# snare and tom (DRUM_POSTURE itself, which fixes how the sticks sit in the hands, has the
+# sticks through the drums of the current layout).
+DRUM_START: dict[str, float] = dict(DRUM_POSTURE)
+for _s in "lr":
+    DRUM_START.update({f"{_s}_shoulder_pitch": -0.3, f"{_s}_elbow": 1.6})
 STICK_DIR_WORLD = (1.0, 0.0, -0.35)  # stick direction in the drumming posture (before norm)
 STICK_BACK = 0.04  # stick butt this far behind the palm centre [m]
+MARKER_RATIO = 1.0  # marker side / drum radius
+# marker cards stand on the far rim, facing the robot's eyes: normal (-cos 35, 0, sin 35)
+MARKER_QUAT = (math.cos(math.radians(-27.5)), 0.0, math.sin(math.radians(-27.5)), 0.0)
+SHELL_RGBA = (0.55, 0.1, 0.1, 1.0)
+# drum heads as damped pads (an electronic drum's rubber/mesh): MuJoCo's default (0.02, 1) let a
+# stick bounce off and strike again ~70 ms later in a third of the strokes
+HEAD_SOLREF = (0.02, 4.0)
+WRIST_KP = 100.0  # wrist position gain on the drum stand [N m/rad] (floor model: 20)
+WRIST_KV = 2.0  # wrist damping gain on the drum stand [N m s/rad] (floor model: 0.5)
 
 
 @dataclass(frozen=True)
@@ -379,6 +411,17 @@ def _add_drumstand(spec: mujoco.MjSpec, world: DrumStand) -> None:
             friction=[0.6, 0.005, 0.0001],
         )  # fmt: skip
         hand.add_site(name=f"stick_tip_{side}", pos=end, size=[0.012, 0, 0])
+    for side, foot in (("left", "l_foot"), ("right", "r_foot")):
+        g = m0.geom(f"{foot}_sole").id
+        zloc = _quat2mat(m0.geom_quat[g])[:, 2] * m0.geom_size[g][2]  # half thickness, body
+        down = d0.xmat[m0.body(foot).id].reshape(3, 3) @ zloc  # the same vector in the world
+        local = m0.geom_pos[g] + (zloc if down[2] < 0 else -zloc)  # centre of the lower face
+        spec.body(foot).add_site(name=f"sole_{side}", pos=local, size=[0.01, 0, 0])
+    for a in spec.actuators:
+        if "wrist" in a.name:
+            a.gainprm[0] = WRIST_KP
+            a.biasprm[1] = -WRIST_KP
+            a.biasprm[2] = -WRIST_KV
     wb = spec.worldbody
     origin = np.array([0.0, 0.0, world.root_height])
     for dr in world.drums:
@@ -388,7 +431,14 @@ def _add_drumstand(spec: mujoco.MjSpec, world: DrumStand) -> None:
             body = wb.add_body(name=dr.name, mocap=True, pos=top)
             body.add_geom(
                 name=f"{dr.name}_shell", type=mujoco.mjtGeom.mjGEOM_CYLINDER,
-                size=[dr.radius, dr.depth / 2, 0], pos=[0, 0, -dr.depth / 2], material=mat,
+                size=[dr.radius, dr.depth / 2, 0], pos=[0, 0, -dr.depth / 2],
+                rgba=list(SHELL_RGBA), solref=list(HEAD_SOLREF),
+            )  # fmt: skip
+            plate = marker_size(dr) / 0.75 / 2  # half side of the marker image (white border)
+            body.add_geom(
+                name=f"{dr.name}_marker", type=mujoco.mjtGeom.mjGEOM_BOX,
+                size=[plate, plate, 0.0005], pos=list(marker_offset(dr)), material=mat,
+                quat=list(MARKER_QUAT), contype=0, conaffinity=0,
             )  # fmt: skip
             body.add_site(
                 name=f"{dr.name}_head", type=mujoco.mjtGeom.mjGEOM_CYLINDER,
@@ -504,14 +554,15 @@ def initial_state(
 
     Flat/Slope: ``ALL_FOURS_POSTURE``; the trunk is pitched so that the hand pads and the knee
     pads lie in one plane (all four touch at once), rotated onto the slope, and the robot is
-    set 2 mm above the floor along its normal.  ``posture="sitting"`` (flat floor only): upright,
-    facing +x, seated 2 mm above the floor.  DrumStand: ``DRUM_POSTURE``.
+    set 2 mm above the floor along its normal, then simulated ``REST_S`` s with its posture
+    held so that it starts at rest (time reset to 0).  ``posture="sitting"`` (flat floor
+    only): upright, facing +x, seated 2 mm above the floor.  DrumStand: ``DRUM_START``.
     """
     data = mujoco.MjData(model)
     if posture not in ("all_fours", "sitting"):
         raise ValueError(f"posture: expected 'all_fours' or 'sitting', got {posture!r}")
     if isinstance(world, DrumStand):
-        _set_posture_qpos(model, data, DRUM_POSTURE)
+        _set_posture_qpos(model, data, DRUM_START)
     elif posture == "sitting":
         if not isinstance(world, Flat):
             raise ValueError("posture: sitting is placed on the flat floor only")
@@ -524,6 +575,13 @@ def initial_state(
     for i in range(model.nu):
         data.ctrl[i] = data.qpos[model.jnt_qposadr[model.actuator_trnid[i, 0]]]
     mujoco.mj_forward(model, data)
+    if not isinstance(world, DrumStand):
+        # the placement is only geometric: let the robot come to rest on the floor (it drops
+        # and rocks for ~1.3 s from the placed pose), then start the clock at 0
+        while data.time < REST_S:
+            mujoco.mj_step(model, data)
+        data.time = 0.0
+        mujoco.mj_forward(model, data)
     while data.time < settle:
         mujoco.mj_step(model, data)
     return data
@@ -545,8 +603,15 @@ def _place_all_fours(model, data, degrees: float) -> None:
     data.qpos[:] = model.qpos0
     _set_posture_qpos(model, data, _m.ALL_FOURS_POSTURE)
     up = np.array([0.0, 0.0, 1.0])
-    hands = [model.geom(f"pad_{lb}").id for lb in ("left_arm", "right_arm")]
-    knees = [model.geom(f"pad_{lb}").id for lb in ("left_leg", "right_leg")]
+
+    def segment_geoms(bodies):  # every colliding geom of the hands (or shins), pads included
+        ids = {model.body(b).id for b in bodies}
+        return [
+            g for g in range(model.ngeom) if model.geom_bodyid[g] in ids and model.geom_contype[g]
+        ]
+
+    hands = segment_geoms(("l_hand", "r_hand"))
+    knees = segment_geoms(("l_lower_leg", "r_lower_leg"))
     q0 = np.asarray(_m.ALL_FOURS_ROOT_QUAT, dtype=float)
 
     def orient(pitch):
@@ -561,17 +626,21 @@ def _place_all_fours(model, data, degrees: float) -> None:
         mujoco.mj_kinematics(model, data)
         return _lowest(model, data, up, hands) - _lowest(model, data, up, knees)
 
-    lo, hi = -0.6, 0.6
-    if diff(lo) * diff(hi) > 0:
-        pitch = 0.0
-    else:
-        for _ in range(40):
-            mid = (lo + hi) / 2
-            if diff(lo) * diff(mid) <= 0:
-                hi = mid
-            else:
-                lo = mid
-        pitch = (lo + hi) / 2
+    # bracket the trunk pitch that puts hands and knees at one height, then bisect
+    grid = np.linspace(-1.2, 1.2, 25)
+    vals = [diff(p) for p in grid]
+    brackets = [k for k in range(len(grid) - 1) if vals[k] * vals[k + 1] <= 0]
+    if not brackets:
+        raise ValueError("posture: no trunk pitch puts both hands and knees on the floor")
+    k = min(brackets, key=lambda k: abs(grid[k]))
+    lo, hi = float(grid[k]), float(grid[k + 1])
+    for _ in range(40):
+        mid = (lo + hi) / 2
+        if diff(lo) * diff(mid) <= 0:
+            hi = mid
+        else:
+            lo = mid
+    pitch = (lo + hi) / 2
     q = np.zeros(4)
     mujoco.mju_mulQuat(q, _slope_quat(degrees), orient(pitch))
     data.qpos[3:7] = q
@@ -594,14 +663,33 @@ def drum_forces(model: mujoco.MjModel, data: mujoco.MjData) -> dict[str, float]:
             for n in _drum_names(model)}  # fmt: skip
 
 
-def move_drum(model: mujoco.MjModel, data: mujoco.MjData, name: str, dx: float, dy: float):
-    """Shift drum/pedal ``name`` by (dx, dy) [m] in the world's horizontal plane."""
+def move_drum(
+    model: mujoco.MjModel, data: mujoco.MjData, name: str, dx: float, dy: float, dz: float = 0.0
+):
+    """Shift drum/pedal ``name`` by (dx, dy) [m] in the world's horizontal plane (and by ``dz``
+    up its stand)."""
     dx, dy = _finite("dx", dx, -1.0, 1.0), _finite("dy", dy, -1.0, 1.0)
+    dz = _finite("dz", dz, -1.0, 1.0)
     mid = model.body_mocapid[model.body(name).id]
     if mid < 0:
         raise ValueError(f"{name!r} is not a movable drum")
     data.mocap_pos[mid, 0] += dx
     data.mocap_pos[mid, 1] += dy
+    data.mocap_pos[mid, 2] += dz
+
+
+def marker_offset(drum: Drum) -> np.ndarray:
+    """Centre of ``drum``'s marker card relative to its head centre (world axes, m)."""
+    return np.array([drum.radius, 0.0, 0.05])
+
+
+def marker_size(drum: Drum) -> float:
+    """Side (m) of the black square of ``drum``'s ArUco marker: on a drum a card of side
+    ``MARKER_RATIO * radius`` (inside a white border); on a pedal's top 0.75 of the box's width
+    (the cube texture's face)."""
+    if drum.kind == "drum":
+        return MARKER_RATIO * drum.radius
+    return 0.75 * 0.10
 
 
 class HitDetector:
