@@ -55,21 +55,28 @@ def eq16_modes(
     support: np.ndarray,
     width: float = 0.05,
     stop_at_swing_end: bool = True,
+    touchdown: np.ndarray | None = None,
+    lost: np.ndarray | None = None,
 ) -> np.ndarray:
     """The transition each limb needs now (NONE, FAST or STOP), seed Eq 16.
 
     ``contact[i]``: limb i touches the ground.  ``support[i]``: the other limbs can carry the
     body if limb i lifts.  ``stop_at_swing_end`` waits at the end of swing for ground contact.
+    ``touchdown[i]`` (default: ``contact``): the limb has come down during this swing, which
+    ends the swing early.  ``lost[i]`` (default: ``~contact``): the limb has left the ground
+    during this stance, which starts the swing early.
     """
     zn = zone(x_rel, z, width)
     contact = np.asarray(contact, bool)
     support = np.asarray(support, bool)
+    touchdown = contact if touchdown is None else np.asarray(touchdown, bool)
+    lost = ~contact if lost is None else np.asarray(lost, bool)
     out = np.full(zn.shape, NONE, dtype=int)
     stance_end = zn == END_OF_STANCE
     out[stance_end & ~support] = STOP
-    out[stance_end & support & ~contact] = FAST
+    out[stance_end & support & lost] = FAST
     touch_zone = (zn == END_OF_SWING) | (zn == LATE_SWING)
-    out[touch_zone & contact] = FAST
+    out[touch_zone & touchdown] = FAST
     if stop_at_swing_end:
         out[(zn == END_OF_SWING) & ~contact] = STOP
     return out

@@ -1,0 +1,304 @@
+"""Crawling: the seed's closed-loop trot on 22 DoFs (manager + generator of seed Fig. 7).
+
+Generator: one :class:`~icub_cpg.cpg.MotorPrimitives` network over the 22 crawling DoFs.
+
+* Hip and shoulder pitch are rhythmic, coupled by Table 1 (Eq 13), with independent swing and
+  stance frequencies (Eq 14: ``omega = pi / duration``).  ``z > 0`` is swing.  Arms use the
+  oscillator output directly (shoulder pitch decreasing = hand forward); legs use its negative
+  (hip pitch increasing = knee forward), so that swing moves every limb forward.
+* Shoulder roll, elbow (arms) and hip roll (legs) are discrete, their goals slaved to the
+  limb's pitch oscillator during swing (Eq 15, ``g = g0 + w max(z, 0)``) so hands and knees
+  clear the ground; ``w`` is set from the lift wanted at mid-swing.
+* Everything else is discrete and holds the all-fours posture; torso roll steers.
+
+Manager:
+
+* Speed through the stance duration and the hip pitch amplitude (step length).  The shoulder
+  amplitude follows from the hip amplitude through forward kinematics so that hands and knees
+  cover the same distance (the seed's coherence rule).
+* Turning (``turn`` rad, positive = left): torso roll and the left/right amplitude ratio, both
+  ramped while crawling.
+* Touch feedback (Eq 16) from the hand and knee pads, every control tick: at the end of
+  stance a limb whose other diagonal pair is not on the ground waits (stop); a limb that lost
+  contact late in stance swings now (fast); a limb that touches down in the second half of
+  swing goes to stance now (fast); a limb not yet down at the end of swing waits (stop).
+  A stop lasts at most ``max_stop_s``.  A pad that never reads contact through a whole stance
+  (a sensor fault) is distrusted until it reads contact again; its contact is then taken from
+  the phase (stance = on the ground).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from icub_cpg.cpg import TROT, MotorPrimitives, embed, eq16_modes
+from icub_cpg.cpg.feedback import NONE, STOP
+from icub_cpg.robot.icub import CRAWL_DOFS, JOINT_NAMES, LIMBS, posture_vector
+from icub_cpg.robot.protocol import Reading, Robot
+
+PITCH = (0, 4, 8, 12)  # pitch oscillators of left_arm, right_arm, left_leg, right_leg
+SIGN = np.ones(len(CRAWL_DOFS))
+SIGN[[8, 12]] = -1.0  # hip pitch = -x: swing (x decreasing) moves the knee forward
+_OTHER_PAIR = {0: (1, 2), 1: (0, 3), 2: (0, 3), 3: (1, 2)}  # limbs of the other diagonal pair
+
+
+HEADING_TURN_LIMIT = 0.1  # largest turn input the heading hold uses (rad)
+
+
+def heading(quat: np.ndarray) -> float:
+    """Crawling direction (rad, about the vertical) of a root-link quaternion (w, x, y, z):
+    the root link's x axis points backwards."""
+    w, x, y, z = quat
+    fwd_x = -(1.0 - 2.0 * (y * y + z * z))
+    fwd_y = -(2.0 * (x * y + w * z))
+    return math.atan2(fwd_y, fwd_x)
+
+
+def _check(name: str, value: float, lo: float, hi: float) -> float:
+    if not isinstance(value, int | float) or not math.isfinite(value) or not lo <= value <= hi:
+        raise ValueError(f"{name}: expected a number in [{lo:g}, {hi:g}], got {value!r}")
+    return float(value)
+
+
+@dataclass(frozen=True)
+class CrawlParams:
+    """High-level inputs of the crawler (SI units, radians)."""
+
+    stance_s: float = 0.79
+    """Stance duration (s); with the step amplitude it sets the speed."""
+    swing_s: float = 0.54
+    """Swing duration (s); infants keep it nearly constant across speeds."""
+    step_amplitude: float = 0.29
+    """Hip pitch amplitude (rad): the step length."""
+    turn: float = 0.0
+    """Turning input (rad), positive turns left: torso roll and left/right amplitude ratio."""
+    feedback: bool = True
+    """Close the loop on touch (Eq 16)."""
+    lift_elbow: float = 0.75
+    """Extra elbow flexion at mid-swing (rad), through Eq 15."""
+    lift_shoulder_roll: float = 0.17
+    """Extra shoulder roll at mid-swing (rad), through Eq 15."""
+    lift_hip_roll: float = -0.3
+    """Hip roll at mid-swing (rad), through Eq 15.  Negative (adduction): with the knee on the
+    ground and loaded, adducting the hip is what unloads and lifts it (measured: -0.3 rad
+    lifts the knee 19 mm off the floor; +0.3 rad presses it 7 mm into the pad)."""
+    coupling: float = 0.51
+    """Gain on Table 1 (Eq 13)."""
+    turn_ratio_gain: float = 0.0
+    """Relative amplitude change per rad of turn (left smaller for a left turn)."""
+    turn_roll_gain: float = 1.0
+    """Torso roll per rad of turn."""
+    ramp_s: float = 0.0
+    """Time (s) over which the step amplitude grows from 0 when crawling starts."""
+    heading_gain: float = 0.5
+    """With ``turn = 0``: turn input per rad of heading error (heading hold); 0 disables."""
+    max_stop_s: float = 0.4
+    """Longest an Eq 16 stop may hold a limb (s)."""
+    contact_on_n: float = 10.0
+    """Pad force (N) above which a limb is on the ground."""
+    contact_off_n: float = 5.0
+    """Pad force (N) below which a limb is off the ground again (hysteresis)."""
+
+    def __post_init__(self) -> None:
+        _check("stance_s", self.stance_s, 0.2, 5.0)
+        _check("swing_s", self.swing_s, 0.15, 2.0)
+        _check("step_amplitude", self.step_amplitude, 0.0, 0.45)
+        _check("turn", self.turn, -0.5, 0.5)
+        _check("lift_elbow", self.lift_elbow, 0.0, 1.2)
+        _check("lift_shoulder_roll", self.lift_shoulder_roll, 0.0, 0.8)
+        _check("lift_hip_roll", self.lift_hip_roll, -0.8, 0.8)
+        _check("coupling", self.coupling, 0.0, 3.0)
+        _check("turn_ratio_gain", self.turn_ratio_gain, 0.0, 1.9)
+        _check("turn_roll_gain", self.turn_roll_gain, 0.0, 2.0)
+        _check("max_stop_s", self.max_stop_s, 0.0, 5.0)
+        _check("ramp_s", self.ramp_s, 0.0, 30.0)
+        _check("heading_gain", self.heading_gain, 0.0, 5.0)
+        _check("contact_on_n", self.contact_on_n, 0.1, 500.0)
+        _check("contact_off_n", self.contact_off_n, 0.0, self.contact_on_n)
+
+
+class Crawler:
+    """The crawling manager and its CPG network; a behaviour for :func:`behaviors.loop.run`."""
+
+    def __init__(self, params: CrawlParams | None = None, control_dt: float = 0.01) -> None:
+        self.params = params or CrawlParams()
+        self.control_dt = control_dt
+        self.dof_index = np.array([JOINT_NAMES.index(j) for j in CRAWL_DOFS])
+        self.mp: MotorPrimitives | None = None
+        self.contact = np.zeros(4, bool)
+        self._stop_time = np.zeros(4)
+        self._no_contact_stance = np.zeros(4)
+        self._distrust = np.zeros(4, bool)
+        self._was_stance = np.zeros(4, bool)
+        self._lifted = np.zeros(4, bool)  # has left the ground during this swing
+        self._landed = np.zeros(4, bool)  # has been on the ground during this stance
+        self.shoulder_ratio = 0.64
+        self.log: dict[str, list] = {"t": [], "x": [], "z": [], "mode": [], "contact": []}
+        self._t0: float | None = None
+        self._heading0: float | None = None
+        self._ramp = 1.0
+        self._turn_now = 0.0
+
+    # ------------------------------------------------------------------ set-up
+    def start(self, robot: Robot, reading: Reading) -> None:
+        lo, hi = np.asarray(robot.joint_limits).T
+        self.posture = posture_vector("all_fours", lo, hi)
+        self.shoulder_ratio = self._coherence_ratio(robot)
+        n = len(CRAWL_DOFS)
+        mp = MotorPrimitives(n=n, dt=self.control_dt,
+                             coupling=embed(TROT, PITCH, n, gain=self.params.coupling))  # fmt: skip
+        goal0 = SIGN * self.posture[self.dof_index]
+        q = SIGN * reading.q[self.dof_index]
+        st = mp.state
+        st["x"][:] = q
+        st["y"][:] = q
+        mp.set(goal=goal0)
+        self.mp = mp
+        self._goal0 = goal0
+        self._t0 = reading.time
+        self._heading0 = heading(reading.base_quat) if reading.base_quat is not None else None
+        self._ramp = 0.0 if self.params.ramp_s > 0 else 1.0
+        self._apply(self.params)
+        # start in trot on a small orbit (10 % of the amplitude, so the output barely moves):
+        # left arm / right leg entering swing, the other diagonal pair entering stance
+        amp = np.sqrt(np.maximum(mp.get("mu")[list(PITCH)], 0.0))
+        for limb, i in enumerate(PITCH):
+            ph = 2 * math.pi * (0.0, 0.5, 0.5, 0.0)[limb]
+            st["x"][i] = st["y"][i] + 0.1 * amp[limb] * math.cos(ph)
+            st["z"][i] = 0.1 * amp[limb] * math.sin(ph) + 1e-9
+
+    def _coherence_ratio(self, robot: Robot) -> float:
+        """Shoulder/hip amplitude ratio giving hands and knees the same stride (forward
+        kinematics at the all-fours posture, finite differences)."""
+        kin = getattr(robot, "kinematics", None)
+        if kin is None:
+            return self.shoulder_ratio
+        q = self.posture.copy()
+        h = 1e-3
+
+        def stride(joint: str, frame: str) -> float:
+            j = JOINT_NAMES.index(joint)
+            qa, qb = q.copy(), q.copy()
+            qa[j] -= h
+            qb[j] += h
+            return float(np.linalg.norm(kin.point(qb, frame) - kin.point(qa, frame)) / (2 * h))
+
+        knee = stride("l_hip_pitch", "l_lower_leg")
+        hand = stride("l_shoulder_pitch", "l_hand")
+        return knee / hand
+
+    def set_params(self, params: CrawlParams) -> None:
+        """Change the high-level inputs while crawling (speed, turn, ...); smooth by design."""
+        self._apply(params)
+
+    def _apply(self, p: CrawlParams, turn: float | None = None) -> None:
+        assert self.mp is not None
+        self.params = p
+        turn = p.turn if turn is None else turn
+        self._turn_now = turn
+        n = len(CRAWL_DOFS)
+        amp_hip = np.full(2, p.step_amplitude * max(self._ramp, 0.05))
+        ratio = 1.0 - p.turn_ratio_gain * turn  # left / right step-length ratio
+        left, right = 2.0 * ratio / (1.0 + ratio), 2.0 / (1.0 + ratio)
+        amps = np.array([self.shoulder_ratio * left, self.shoulder_ratio * right, left, right])
+        amps *= amp_hip[0]
+        mu = np.full(n, -1.0)
+        for limb, i in enumerate(PITCH):
+            mu[i] = amps[limb] ** 2 if amps[limb] > 1e-4 else -1.0
+        slave = np.full(n, -1)
+        gain = np.zeros(n)
+        lift = {1: p.lift_shoulder_roll, 3: p.lift_elbow}
+        for limb, i in enumerate(PITCH):
+            a = max(amps[limb], 1e-3)
+            if limb < 2:  # arms: shoulder roll and elbow follow the shoulder pitch
+                for off, w in lift.items():
+                    slave[i + off] = i
+                    gain[i + off] = w / a
+            else:  # legs: hip roll follows the hip pitch
+                slave[i + 1] = i
+                gain[i + 1] = p.lift_hip_roll / a
+        goal = self._goal0.copy()
+        goal[CRAWL_DOFS.index("torso_roll")] += p.turn_roll_gain * turn
+        self.mp.set(
+            mu=mu,
+            omega_swing=math.pi / p.swing_s,
+            omega_stance=math.pi / p.stance_s,
+            slave_to=slave,
+            slave_gain=gain,
+            goal=goal,
+        )
+
+    def with_changes(self, **changes: float | bool) -> CrawlParams:
+        """The current parameters with some changed (validated)."""
+        return replace(self.params, **changes)
+
+    # ------------------------------------------------------------------ control
+    def _contacts(self, reading: Reading) -> np.ndarray:
+        p = self.params
+        f = np.array([reading.touch.get(limb, 0.0) for limb in LIMBS])
+        self.contact = np.where(self.contact, f > p.contact_off_n, f > p.contact_on_n)
+        return self.contact
+
+    def _steer(self, reading: Reading) -> None:
+        """Start-up ramp and heading hold: re-send the parameters when they change."""
+        p = self.params
+        t = reading.time - (self._t0 or 0.0)
+        ramp = min(1.0, t / p.ramp_s) if p.ramp_s > 0 else 1.0
+        turn = p.turn
+        if turn == 0.0 and p.heading_gain > 0 and self._heading0 is not None:
+            err = heading(reading.base_quat) - self._heading0
+            err = (err + math.pi) % (2 * math.pi) - math.pi
+            turn = float(np.clip(-p.heading_gain * err, -HEADING_TURN_LIMIT, HEADING_TURN_LIMIT))
+            turn = round(turn, 2)  # re-send only on a 0.01 rad change
+        if ramp != self._ramp or turn != self._turn_now:
+            self._ramp = ramp
+            self._apply(p, turn)
+
+    def update(self, reading: Reading) -> np.ndarray:
+        mp = self.mp
+        assert mp is not None, "start() first"
+        self._steer(reading)
+        st = mp.state
+        idx = list(PITCH)
+        x_rel = st["x"][idx] - st["y"][idx]
+        z = st["z"][idx]
+        contact = self._contacts(reading)
+        stance = z < 0.0
+        # a pad silent through a whole stance is distrusted until it reads contact again
+        silent = self._no_contact_stance + self.control_dt
+        self._no_contact_stance = np.where(stance & ~contact, silent, 0.0)
+        self._distrust |= self._no_contact_stance > self.params.stance_s
+        self._distrust &= ~contact
+        believed = np.where(self._distrust, stance, contact)
+        new_phase = stance != self._was_stance
+        self._was_stance = stance
+        self._lifted = np.where(new_phase, False, self._lifted) | (~stance & ~believed)
+        self._landed = np.where(new_phase, False, self._landed) | (stance & believed)
+        modes = np.full(4, NONE)
+        if self.params.feedback:
+            support = np.array([believed[a] and believed[b] for a, b in _OTHER_PAIR.values()])
+            modes = eq16_modes(x_rel, z, believed, support,
+                               touchdown=believed & self._lifted,
+                               lost=~believed & self._landed)  # fmt: skip
+            # feedback shapes a rhythm on its limit cycle; it must not stop one from starting
+            amp = np.sqrt(np.maximum(mp.get("mu")[idx], 0.0))
+            modes[np.hypot(x_rel, z) < 0.7 * amp] = NONE
+            held = modes == STOP
+            self._stop_time = np.where(held, self._stop_time + self.control_dt, 0.0)
+            modes[self._stop_time > self.params.max_stop_s] = NONE
+        all_modes = np.zeros(len(CRAWL_DOFS), int)
+        all_modes[idx] = modes
+        mp.transition(all_modes)
+        out = mp.step()
+        targets = self.posture.copy()
+        targets[self.dof_index] = SIGN * out
+        lg = self.log
+        lg["t"].append(reading.time)
+        lg["x"].append(x_rel)
+        lg["z"].append(z.copy())
+        lg["mode"].append(modes)
+        lg["contact"].append(contact.copy())
+        return targets
