@@ -1,9 +1,77 @@
-"""``icub-cpg drum``: not written yet (this module registers nothing until it is)."""
+"""``icub-cpg drum``: the iCub on its drum stand plays a score (issue 5, seed "Drumming")."""
 
 from __future__ import annotations
 
 import argparse
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+MOVE_DRUM = "snare"
+MOVE_BY = (0.0, 0.0, -0.05)
+"""``--moving-drums``: the snare slides 5 cm down its stand (a horizontal 5 cm slide cannot make
+a stick miss a 16 cm head; see docs/drumming.md), over ``MOVE_TIME`` s from 40 % of the run."""
+MOVE_TIME = 3.0
+
+
+def cmd_drum(args: argparse.Namespace) -> dict[str, Any]:
+    from icub_cpg.behaviors.drum import DrumBehavior, evaluate
+    from icub_cpg.behaviors.loop import CONTROL_DT, run
+    from icub_cpg.behaviors.score import load_score
+    from icub_cpg.cli.sim_commands import start_video, video_path
+    from icub_cpg.robot.safety import SafeRobot
+    from icub_cpg.sim.robot import SimRobot
+    from icub_cpg.sim.worlds import DrumStand
+
+    score = load_score(args.score)
+    if not 0 < args.duration <= 600:
+        raise ValueError(f"--duration: expected 0 to 600 s, got {args.duration!r}")
+    video = video_path(args.video)
+    plot = Path(args.plot) if args.plot else None
+    if plot is not None and plot.suffix.lower() not in (".png", ".pdf", ".svg"):
+        raise ValueError(f"--plot: expected a .png, .pdf or .svg file name, got {args.plot!r}")
+    robot = SimRobot(DrumStand(), seed=args.seed)
+    recording = start_video(robot, video)
+    behavior = DrumBehavior(
+        score, feedback=not args.no_feedback, vision=not args.no_vision, score_file=args.score
+    )
+    t_move = 0.4 * args.duration
+    steps = max(1, round(MOVE_TIME / CONTROL_DT))
+
+    def tick(reading: Any) -> None:
+        if args.moving_drums and t_move <= reading.time < t_move + MOVE_TIME:
+            robot.move_drum(MOVE_DRUM, *(v / steps for v in MOVE_BY))
+
+    wall = time.perf_counter()
+    run(SafeRobot(robot), behavior, args.duration, on_tick=tick,
+        progress="drum" if args.duration >= 5 else None)  # fmt: skip
+    wall = time.perf_counter() - wall
+    if recording:
+        print(f"wrote {robot.close()}", file=sys.stderr)
+    result = evaluate(behavior.scheduled, robot.hit_log, args.duration)
+    result["dofs"] = len(behavior.dofs)
+    result["realtime_factor"] = args.duration / wall
+    result["max_target_step_rad"] = behavior.max_step
+    result["vision_frames"] = behavior.vision_frames
+    if plot is not None:
+        from icub_cpg.analysis.drum_plots import fig5
+
+        fig5(behavior, robot.hit_log).savefig(plot, dpi=120)
+        print(f"wrote {plot}", file=sys.stderr)
+    return result
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    """Add the ``drum`` command (nothing yet)."""
+    """Add the ``drum`` command."""
+    p = sub.add_parser("drum", help="play a drum score on the drum stand (seed: Drumming)")
+    p.add_argument("--score", required=True, help="score file (YAML; watched while playing)")
+    p.add_argument("--duration", type=float, default=30.0, help="seconds to play (default 30)")
+    p.add_argument("--moving-drums", action="store_true", help="slide the snare 5 cm mid-run")
+    p.add_argument("--no-feedback", action="store_true", help="no contact feedback (Eqs 1-2)")
+    p.add_argument("--no-vision", action="store_true", help="nominal drum positions, no eyes")
+    p.add_argument("--video", help="write an MP4 of the run")
+    p.add_argument("--plot", help="write the seed's Fig. 5 from this run (.png/.pdf/.svg)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=cmd_drum, emits=True)
