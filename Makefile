@@ -5,7 +5,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 export MUJOCO_GL ?= egl
 
-.PHONY: demo test lint bench figures clean
+.PHONY: demo test lint bench figures report clean
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -15,10 +15,10 @@ $(STAMP): pyproject.toml
 
 demo: $(STAMP)
 	mkdir -p out
-	for f in primitives swing-stance feedback trot; do \
-		$(BIN)/icub-cpg figure $$f --out out/$$f.png || exit 1; \
-	done
-	@echo "demo outputs are in out/"
+	$(BIN)/icub-cpg crawl --duration 20 --video out/crawl.mp4 --plot out/crawl_gait.png \
+		--log out/crawl.npz --json > out/crawl.json
+	@cat out/crawl.json
+	@echo "demo outputs are in out/ (crawl.mp4 when a renderer is available, crawl_gait.png, crawl.json)"
 
 lint: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks
@@ -32,9 +32,18 @@ bench: $(STAMP)
 
 figures: $(STAMP)
 	mkdir -p docs/figures
-	for f in primitives swing-stance feedback trot; do \
+	for f in primitives swing-stance feedback trot infant-features; do \
 		$(BIN)/icub-cpg figure $$f --out docs/figures/$$f.png || exit 1; \
 	done
+	$(BIN)/icub-cpg crawl --duration 20 --plot docs/figures/crawl_gait.png \
+		--video out/crawl_docs.mp4 --json > /dev/null
+	$(BIN)/python -c "import imageio.v3 as i; f = i.imread('out/crawl_docs.mp4'); \
+		i.imwrite('docs/figures/crawl_frame.png', f[len(f) // 2])"
+	$(BIN)/icub-cpg drum --score examples/scores/basic.yaml --duration 10 \
+		--plot docs/figures/drum.png --json > /dev/null
+
+report: $(STAMP)
+	$(BIN)/python experiments/crawl_report.py
 
 clean:
 	rm -rf $(VENV) out .pytest_cache .ruff_cache

@@ -111,3 +111,18 @@ def bench_physics(duration: float = 10.0, repeats: int = 3) -> dict[str, float]:
         robot.advance(duration)
         best = max(best, duration / (time.perf_counter() - t0))
     return {"physics_only_realtime_factor": best, "physics_timestep_s": robot.model.opt.timestep}
+
+
+def bench_crawl(duration: float = 20.0) -> dict[str, float]:
+    """Full crawl (physics + controller + sensing, no video): sim s per wall s, and the share of
+    the wall time spent in the behaviour (manager + CPG), measured in the same run."""
+    from icub_cpg.behaviors.crawl import CrawlParams
+    from icub_cpg.cli.crawl import crawl_once
+
+    crawl_once(CrawlParams(), 1.0)  # load the jitted kernels and the model cache first
+    rec, _ = crawl_once(CrawlParams(), duration)
+    return {
+        "crawl_realtime_factor": rec.realtime_factor,
+        "crawl_controller_share": rec.controller_share,
+        "crawl_fell": float(rec.fell_at_s is not None),
+    }

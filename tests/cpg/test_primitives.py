@@ -385,3 +385,24 @@ def test_embed_places_trot_block() -> None:
     assert np.count_nonzero(C) == 12
     mp = MotorPrimitives(n=22, coupling=C)
     assert np.array_equal(mp.get("coupling"), C)
+
+
+@pytest.mark.parametrize("lead", [0.1, -0.2])
+def test_phase_biased_coupling_sets_the_lead(lead: float) -> None:
+    k = np.array([[0.0, 1.0], [1.0, 0.0]])
+    phase = np.array([[0.0, lead], [-lead, 0.0]])
+    mp = MotorPrimitives(n=2, dt=DT, coupling=k, coupling_phase=phase)
+    mp.set(mu=0.04, omega=2 * np.pi)
+    mp.state["x"][:] = [0.2, -0.1]
+    X = mp.run(20.0)[-5000:]
+    # DoF 0 leads: DoF 1 lags behind it by `lead` cycles
+    assert cycle_distance(relative_phase(X[:, 1], X[:, 0], DT), lead % 1.0) < 0.02
+
+
+def test_zero_phase_bias_is_the_seed_coupling() -> None:
+    a = MotorPrimitives(n=4, dt=DT, coupling=TROT)
+    b = MotorPrimitives(n=4, dt=DT, coupling=TROT, coupling_phase=np.zeros((4, 4)))
+    for mp in (a, b):
+        mp.set(mu=0.04, omega=np.pi)
+        mp.state["x"][:] = [0.1, -0.2, 0.05, 0.2]
+    assert np.array_equal(a.run(3.0), b.run(3.0))

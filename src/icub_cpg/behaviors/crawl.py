@@ -22,9 +22,10 @@ Manager:
   stance a limb whose other diagonal pair is not on the ground waits (stop); a limb that lost
   contact late in stance swings now (fast); a limb that touches down in the second half of
   swing goes to stance now (fast); a limb not yet down at the end of swing waits (stop).
-  A stop lasts at most ``max_stop_s``.  A pad that never reads contact through a whole stance
-  (a sensor fault) is distrusted until it reads contact again; its contact is then taken from
-  the phase (stance = on the ground).
+  A stop lasts at most ``max_stop_s``.  A pad that reads no load at the start (the robot rests
+  on all fours, so every limb is loaded) or none through a whole stance (a sensor fault) is
+  distrusted until it reads contact again; its contact is then taken from the phase (stance =
+  on the ground).
 """
 
 from __future__ import annotations
@@ -40,11 +41,13 @@ from icub_cpg.robot.icub import CRAWL_DOFS, JOINT_NAMES, LIMBS, posture_vector
 from icub_cpg.robot.protocol import Reading, Robot
 
 PITCH = (0, 4, 8, 12)  # pitch oscillators of left_arm, right_arm, left_leg, right_leg
+_TORSO_ROLL = CRAWL_DOFS.index("torso_roll")
 SIGN = np.ones(len(CRAWL_DOFS))
 SIGN[[8, 12]] = -1.0  # hip pitch = -x: swing (x decreasing) moves the knee forward
 _OTHER_PAIR = {0: (1, 2), 1: (0, 3), 2: (0, 3), 3: (1, 2)}  # limbs of the other diagonal pair
 
 
+SELF_CHECK_S = 0.3  # the pads are checked for load during the first 0.3 s of a crawl
 HEADING_TURN_LIMIT = 0.1  # largest turn input the heading hold uses (rad)
 
 
@@ -87,14 +90,20 @@ class CrawlParams:
     lifts the knee 19 mm off the floor; +0.3 rad presses it 7 mm into the pad)."""
     coupling: float = 0.51
     """Gain on Table 1 (Eq 13)."""
+    arm_lead: float = 0.0
+    """Phase bias (cycles) on the arm-leg couplings: the arms' oscillators run this far ahead
+    of the legs' (0: Table 1 alone)."""
     turn_ratio_gain: float = 0.0
     """Relative amplitude change per rad of turn (left smaller for a left turn)."""
     turn_roll_gain: float = 1.0
     """Torso roll per rad of turn."""
     ramp_s: float = 0.0
     """Time (s) over which the step amplitude grows from 0 when crawling starts."""
-    heading_gain: float = 0.5
+    heading_gain: float = 0.2
     """With ``turn = 0``: turn input per rad of heading error (heading hold); 0 disables."""
+    heading_restart: bool = False
+    """True: each heading correction is a new discrete movement of the torso roll (Eq 3's go
+    command restarts, so corrections lag); False: the goal moves without a restart."""
     max_stop_s: float = 0.4
     """Longest an Eq 16 stop may hold a limb (s)."""
     contact_on_n: float = 10.0
@@ -111,6 +120,7 @@ class CrawlParams:
         _check("lift_shoulder_roll", self.lift_shoulder_roll, 0.0, 0.8)
         _check("lift_hip_roll", self.lift_hip_roll, -0.8, 0.8)
         _check("coupling", self.coupling, 0.0, 3.0)
+        _check("arm_lead", self.arm_lead, -0.3, 0.3)
         _check("turn_ratio_gain", self.turn_ratio_gain, 0.0, 1.9)
         _check("turn_roll_gain", self.turn_roll_gain, 0.0, 2.0)
         _check("max_stop_s", self.max_stop_s, 0.0, 5.0)
@@ -132,6 +142,7 @@ class Crawler:
         self._stop_time = np.zeros(4)
         self._no_contact_stance = np.zeros(4)
         self._distrust = np.zeros(4, bool)
+        self._max_force: np.ndarray | None = None
         self._was_stance = np.zeros(4, bool)
         self._lifted = np.zeros(4, bool)  # has left the ground during this swing
         self._landed = np.zeros(4, bool)  # has been on the ground during this stance
@@ -148,8 +159,12 @@ class Crawler:
         self.posture = posture_vector("all_fours", lo, hi)
         self.shoulder_ratio = self._coherence_ratio(robot)
         n = len(CRAWL_DOFS)
+        lead = np.zeros((4, 4))
+        lead[:2, 2:] = self.params.arm_lead  # arm i receiving from leg j: i runs ahead
+        lead[2:, :2] = -self.params.arm_lead
         mp = MotorPrimitives(n=n, dt=self.control_dt,
-                             coupling=embed(TROT, PITCH, n, gain=self.params.coupling))  # fmt: skip
+                             coupling=embed(TROT, PITCH, n, gain=self.params.coupling),
+                             coupling_phase=embed(lead, PITCH, n))  # fmt: skip
         goal0 = SIGN * self.posture[self.dof_index]
         q = SIGN * reading.q[self.dof_index]
         st = mp.state
@@ -159,6 +174,10 @@ class Crawler:
         self.mp = mp
         self._goal0 = goal0
         self._t0 = reading.time
+        # self-check: on all fours every limb carries load; a pad that reads none during the
+        # first SELF_CHECK_S (before the rhythm has grown) is faulty
+        self._max_force = np.zeros(4)
+        self.faulty_at_start: list[str] = []
         self._heading0 = heading(reading.base_quat) if reading.base_quat is not None else None
         self._ramp = 0.0 if self.params.ramp_s > 0 else 1.0
         self._apply(self.params)
@@ -221,7 +240,9 @@ class Crawler:
                 slave[i + 1] = i
                 gain[i + 1] = p.lift_hip_roll / a
         goal = self._goal0.copy()
-        goal[CRAWL_DOFS.index("torso_roll")] += p.turn_roll_gain * turn
+        self._goal = goal.copy()  # without steering
+        goal[_TORSO_ROLL] += p.turn_roll_gain * turn
+        self._amp = np.sqrt(np.maximum(mu[list(PITCH)], 0.0))
         self.mp.set(
             mu=mu,
             omega_swing=math.pi / p.swing_s,
@@ -239,6 +260,13 @@ class Crawler:
     def _contacts(self, reading: Reading) -> np.ndarray:
         p = self.params
         f = np.array([reading.touch.get(limb, 0.0) for limb in LIMBS])
+        if self._max_force is not None:
+            self._max_force = np.maximum(self._max_force, f)
+            if reading.time - (self._t0 or 0.0) >= SELF_CHECK_S:
+                self._distrust = self._max_force < p.contact_on_n
+                self.faulty_at_start = [lb for lb, bad in zip(LIMBS, self._distrust, strict=True)
+                                        if bad]  # fmt: skip
+                self._max_force = None
         self.contact = np.where(self.contact, f > p.contact_off_n, f > p.contact_on_n)
         return self.contact
 
@@ -253,9 +281,14 @@ class Crawler:
             err = (err + math.pi) % (2 * math.pi) - math.pi
             turn = float(np.clip(-p.heading_gain * err, -HEADING_TURN_LIMIT, HEADING_TURN_LIMIT))
             turn = round(turn, 2)  # re-send only on a 0.01 rad change
-        if ramp != self._ramp or turn != self._turn_now:
+        if ramp != self._ramp:
             self._ramp = ramp
             self._apply(p, turn)
+        elif turn != self._turn_now:  # steering only: move the torso roll goal, no restart
+            self._turn_now = turn
+            goal = self._goal.copy()
+            goal[_TORSO_ROLL] += p.turn_roll_gain * turn
+            self.mp.set(goal=goal, restart=self.params.heading_restart)
 
     def update(self, reading: Reading) -> np.ndarray:
         mp = self.mp
@@ -284,8 +317,8 @@ class Crawler:
                                touchdown=believed & self._lifted,
                                lost=~believed & self._landed)  # fmt: skip
             # feedback shapes a rhythm on its limit cycle; it must not stop one from starting
-            amp = np.sqrt(np.maximum(mp.get("mu")[idx], 0.0))
-            modes[np.hypot(x_rel, z) < 0.7 * amp] = NONE
+            modes[np.hypot(x_rel, z) < 0.7 * self._amp] = NONE
+            modes[self._distrust] = NONE  # a faulty pad's limb runs open loop
             held = modes == STOP
             self._stop_time = np.where(held, self._stop_time + self.control_dt, 0.0)
             modes[self._stop_time > self.params.max_stop_s] = NONE

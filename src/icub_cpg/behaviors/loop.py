@@ -7,6 +7,7 @@ sensors -> behaviour (manager + generator) -> safety layer -> actuators, at ``co
 from __future__ import annotations
 
 import sys
+import time
 from collections.abc import Callable
 from typing import Protocol
 
@@ -37,11 +38,14 @@ def run(
     control_dt: float = CONTROL_DT,
     progress: str | None = None,
     on_tick: Callable[[Reading], bool | None] | None = None,
+    timing: dict[str, float] | None = None,
 ) -> Reading:
     """Run ``behavior`` on ``robot`` for ``duration`` s; returns the last reading.
 
     ``progress``: a label for a progress bar on stderr (None: no bar).  ``on_tick(reading)``
     is called every control period after the command; returning True stops the run early.
+    ``timing``, if given, receives the wall seconds spent in the behaviour (``"behavior_s"``)
+    and in the whole loop (``"total_s"``).
     """
     if not np.isfinite(duration) or duration < 0:
         raise ValueError(f"duration: expected a non-negative number of seconds, got {duration!r}")
@@ -57,9 +61,14 @@ def run(
         fmt = "{l_bar}{bar}| {n:.1f}/{total:.1f} sim s [{elapsed}]"
         bar = tqdm(total=round(duration, 3), desc=progress, file=sys.stderr, mininterval=0.5,
                    bar_format=fmt)  # fmt: skip
+    t_start = time.perf_counter()
+    spent = 0.0
     try:
         for k in range(ticks):
-            robot.command(behavior.update(reading))
+            t0 = time.perf_counter()
+            targets = behavior.update(reading)
+            spent += time.perf_counter() - t0
+            robot.command(targets)
             robot.advance(control_dt)
             reading = robot.read()
             if bar is not None and k % 10 == 9:
@@ -69,4 +78,7 @@ def run(
     finally:
         if bar is not None:
             bar.close()
+        if timing is not None:
+            timing["behavior_s"] = spent
+            timing["total_s"] = time.perf_counter() - t_start
     return reading

@@ -1,9 +1,268 @@
-"""``icub-cpg crawl``: not written yet (this module registers nothing until it is)."""
+"""``icub-cpg crawl``: the closed-loop trot of the simulated iCub, measured."""
 
 from __future__ import annotations
 
 import argparse
+import math
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+FELL_BAND_M = (0.2, 0.6)
+"""Root-link height band (m above the floor) of a robot still on all fours while crawling
+(it rests at 0.38 m); leaving it, the torso or head touching the floor, or the trunk turning
+more than 70 deg from level, counts as a fall."""
+
+
+@dataclass
+class CrawlRun:
+    """Everything a crawl run recorded, per control tick."""
+
+    t: list[float] = field(default_factory=list)
+    touch: list[np.ndarray] = field(default_factory=list)
+    base_pos: list[np.ndarray] = field(default_factory=list)
+    base_quat: list[np.ndarray] = field(default_factory=list)
+    q: list[np.ndarray] = field(default_factory=list)
+    target: list[np.ndarray] = field(default_factory=list)
+    fell_at_s: float | None = None
+    fall_reason: str = ""
+    realtime_factor: float = math.nan
+    controller_share: float = math.nan
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        return {
+            k: np.array(getattr(self, k))
+            for k in ("t", "touch", "base_pos", "base_quat", "q", "target")
+        }
+
+
+def crawl_once(
+    params: Any,
+    duration: float,
+    world: Any = None,
+    model: str = "iCubGazeboV2_5",
+    seed: int = 0,
+    push_ns: float = 0.0,
+    touch_fault: str | None = None,
+    video: Path | None = None,
+    progress: str | None = None,
+) -> tuple[CrawlRun, Any]:
+    """Run the crawler once in simulation; returns the record and the behaviour."""
+    from icub_cpg.behaviors.crawl import Crawler
+    from icub_cpg.behaviors.loop import run
+    from icub_cpg.cli.sim_commands import start_video
+    from icub_cpg.robot.safety import SafeRobot
+    from icub_cpg.sim.robot import SimRobot
+
+    robot = SimRobot(world=world, model=model, seed=seed)
+    if touch_fault:
+        robot.fail_touch([touch_fault])
+    if push_ns:
+        robot.push(np.array([0.0, push_ns, 0.0]), at=duration / 2)
+    recording = start_video(robot, video)
+    safe = SafeRobot(robot)
+    crawler = Crawler(params)
+    rec = CrawlRun()
+    lo, hi = FELL_BAND_M
+
+    def tick(reading: Any) -> bool:
+        rec.t.append(reading.time)
+        rec.touch.append(
+            np.array([reading.touch[k] for k in ("left_arm", "right_arm", "left_leg", "right_leg")])
+        )
+        rec.base_pos.append(reading.base_pos)
+        rec.base_quat.append(reading.base_quat)
+        rec.q.append(reading.q)
+        rec.target.append(safe.last_command)
+        reason = ""
+        if robot.torso_or_head_on_floor():
+            reason = "torso or head on the floor"
+        elif not lo <= robot.torso_height() <= hi:
+            reason = f"torso height {robot.torso_height():.2f} m outside [{lo}, {hi}]"
+        elif robot.upright_cosine() < math.cos(math.radians(70)):
+            reason = "trunk tilted more than 70 deg"
+        if reason:
+            rec.fell_at_s, rec.fall_reason = reading.time, reason
+            return True
+        return False
+
+    timing: dict[str, float] = {}
+    wall0 = time.perf_counter()
+    run(safe, crawler, duration, progress=progress, on_tick=tick, timing=timing)
+    wall = time.perf_counter() - wall0
+    if recording:
+        print(f"wrote {robot.close()}", file=sys.stderr)
+    rec.realtime_factor = (rec.t[-1] if rec.t else 0.0) / wall
+    rec.controller_share = timing["behavior_s"] / timing["total_s"]
+    return rec, crawler
+
+
+def summary(rec: CrawlRun) -> dict[str, Any]:
+    """The JSON summary of a run (gait figures from touch and base pose)."""
+    from icub_cpg.analysis.gait import summarize
+
+    a = rec.arrays()
+    g = summarize(a["t"], a["touch"], a["base_pos"], a["base_quat"])
+    out: dict[str, Any] = g.as_dict()
+    out.update(
+        fell=rec.fell_at_s is not None,
+        fell_at_s=rec.fell_at_s,
+        fall_reason=rec.fall_reason or None,
+        duration_s=a["t"][-1] if len(a["t"]) else 0.0,
+        realtime_factor=rec.realtime_factor,
+        controller_share=rec.controller_share,
+    )
+    return {
+        k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in out.items()
+    }
+
+
+def _file(flag: str, value: str | None, suffixes: tuple[str, ...]) -> Path | None:
+    if value is None:
+        return None
+    path = Path(value)
+    if path.suffix.lower() not in suffixes:
+        raise ValueError(f"{flag}: expected a {' or '.join(suffixes)} file name, got {value!r}")
+    if path.parent != Path() and not path.parent.is_dir():
+        raise ValueError(f"{flag}: folder {str(path.parent)!r} does not exist")
+    return path
+
+
+def params_from_args(args: argparse.Namespace) -> Any:
+    from icub_cpg.behaviors.crawl import CrawlParams
+
+    kw: dict[str, Any] = {"feedback": not args.no_feedback}
+    for flag, key in (("stance_duration", "stance_s"), ("swing_duration", "swing_s"),
+                      ("step_amplitude", "step_amplitude"), ("turn", "turn")):  # fmt: skip
+        v = getattr(args, flag)
+        if v is not None:
+            kw[key] = v
+    try:
+        return CrawlParams(**kw)
+    except ValueError as exc:
+        name = str(exc).split(":", 1)[0]
+        flag = {"stance_s": "--stance-duration", "swing_s": "--swing-duration",
+                "step_amplitude": "--step-amplitude", "turn": "--turn"}.get(name, name)  # fmt: skip
+        raise ValueError(f"{flag}:{str(exc).split(':', 1)[1]}") from None
+
+
+def cmd_crawl(args: argparse.Namespace) -> dict[str, Any]:
+    from icub_cpg.robot.icub import LIMBS
+    from icub_cpg.sim.worlds import Flat, Slope
+
+    if not 0 < args.duration <= 3600:
+        raise ValueError(f"--duration: expected 0 to 3600 s, got {args.duration!r}")
+    if args.touch_fault is not None and args.touch_fault not in LIMBS:
+        raise ValueError(
+            f"--touch-fault: expected one of {', '.join(LIMBS)}, got {args.touch_fault!r}"
+        )
+    if not math.isfinite(args.push) or abs(args.push) > 100:
+        raise ValueError(f"--push: expected an impulse within +-100 N s, got {args.push!r}")
+    params = params_from_args(args)
+    video = _file("--video", args.video, (".mp4",))
+    plot = _file("--plot", args.plot, (".png", ".pdf", ".svg"))
+    log = _file("--log", args.log, (".npz", ".csv"))
+    world = Slope(args.slope) if args.slope else Flat()
+    rec, crawler = crawl_once(params, args.duration, world=world, model=args.model, seed=args.seed,
+                              push_ns=args.push, touch_fault=args.touch_fault, video=video,
+                              progress=None if args.json else "crawl")  # fmt: skip
+    result = summary(rec)
+    if log is not None:
+        write_log(log, rec, crawler)
+        print(f"wrote {log}", file=sys.stderr)
+    if plot is not None:
+        from icub_cpg.analysis.gait_plots import crawl_figure
+
+        crawl_figure(rec.arrays(), crawler.log, result).savefig(plot, dpi=110)
+        print(f"wrote {plot}", file=sys.stderr)
+    return result
+
+
+def write_log(path: Path, rec: CrawlRun, crawler: Any) -> None:
+    """Trajectories to .npz (all arrays) or .csv (time, base, touch, joint targets and angles)."""
+    from icub_cpg.robot.icub import JOINT_NAMES
+
+    a = rec.arrays()
+    osc = {f"osc_{k}": np.array(v) for k, v in crawler.log.items() if k != "t"}
+    if path.suffix.lower() == ".npz":
+        np.savez_compressed(path, joint_names=np.array(JOINT_NAMES), **a, **osc)
+        return
+    cols = ["t", "x", "y", "z", "qw", "qx", "qy", "qz", "touch_left_arm", "touch_right_arm",
+            "touch_left_leg", "touch_right_leg"]  # fmt: skip
+    cols += [f"q_{j}" for j in JOINT_NAMES] + [f"target_{j}" for j in JOINT_NAMES]
+    data = np.column_stack([a["t"], a["base_pos"], a["base_quat"], a["touch"], a["q"], a["target"]])
+    np.savetxt(path, data, delimiter=",", header=",".join(cols), comments="", fmt="%.6g")
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    """Add the ``crawl`` command (nothing yet)."""
+    """Add the ``crawl`` command."""
+    p = sub.add_parser("crawl", help="crawl on all fours with the closed-loop trot (seed Sec. 4)")
+    p.add_argument("--duration", type=float, default=20.0, help="simulated seconds (default 20)")
+    p.add_argument("--stance-duration", type=float, help="stance duration in s (default 0.79)")
+    p.add_argument("--swing-duration", type=float, help="swing duration in s (default 0.54)")
+    p.add_argument("--step-amplitude", type=float, help="hip pitch amplitude in rad (default 0.29)")
+    p.add_argument("--turn", type=float, help="turning input in rad, positive turns left")
+    p.add_argument("--slope", type=float, default=0.0, help="floor slope in degrees (uphill > 0)")
+    p.add_argument("--no-feedback", action="store_true", help="open loop: no touch feedback")
+    p.add_argument("--model", default="iCubGazeboV2_5", help="icub-models robot name")
+    p.add_argument("--seed", type=int, default=0, help="start-posture noise seed")
+    p.add_argument("--push", type=float, default=0.0, help="lateral impulse at mid-run, N s")
+    p.add_argument("--touch-fault", metavar="LIMB", help="this limb's touch reads no contact")
+    p.add_argument("--video", help="write an MP4 of the run")
+    p.add_argument("--plot", help="write the gait figure (.png/.pdf/.svg)")
+    p.add_argument("--log", help="write the trajectories (.npz or .csv)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=cmd_crawl, emits=True)
+
+
+def _sweep_job(job: tuple[dict[str, Any], int, float, float, str | None, float]) -> dict[str, Any]:
+    from icub_cpg.behaviors.crawl import CrawlParams
+    from icub_cpg.sim.worlds import Flat, Slope
+
+    kw, seed, duration, slope, fault, push = job
+    world = Slope(slope) if slope else Flat()
+    rec, _ = crawl_once(CrawlParams(**kw), duration, world=world, seed=seed, touch_fault=fault,
+                        push_ns=push)  # fmt: skip
+    return {"params": kw, "seed": seed, "slope": slope, "touch_fault": fault, "push_ns": push,
+            **summary(rec)}  # fmt: skip
+
+
+def run_many(
+    jobs: list[tuple[dict[str, Any], int, float, float, str | None, float]],
+    workers: int = 2,
+    label: str = "runs",
+) -> list[dict[str, Any]]:
+    """Run crawl jobs ``(params, seed, duration, slope_deg, touch_fault, push_ns)`` in parallel
+    processes, with a progress bar on stderr; results in job order."""
+    from multiprocessing import get_context
+
+    from tqdm import tqdm
+
+    out: list[dict[str, Any]] = []
+    with get_context("spawn").Pool(workers) as pool:
+        for r in tqdm(pool.imap(_sweep_job, jobs), total=len(jobs), desc=label, file=sys.stderr):
+            out.append(r)
+    return out
+
+
+INFANT_STANCES = (0.6, 0.7, 0.79, 0.9, 1.0)
+"""Stance durations (s) of the speed sweep behind the infant-features figure."""
+
+
+def speed_sweep(seeds: tuple[int, ...] = (0, 1), duration: float = 20.0) -> list[dict[str, Any]]:
+    """Crawls at several stance durations with the swing duration held (infant features)."""
+    jobs = [
+        ({"stance_s": s}, seed, duration, 0.0, None, 0.0) for s in INFANT_STANCES for seed in seeds
+    ]
+    return run_many(jobs, label="speed sweep")
+
+
+def infant_features_figure() -> Any:
+    """Run the speed sweep and draw speed vs stance duration and swing duration vs speed."""
+    from icub_cpg.analysis.gait_plots import infant_figure
+
+    return infant_figure(speed_sweep())

@@ -13,6 +13,9 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, NoReturn
 
+SIM_FIGURES = ("infant-features",)
+"""Figures drawn from simulated runs (they take a while)."""
+
 
 class UsageError(Exception):
     """Bad user input: reported on one line, exit status 2."""
@@ -55,23 +58,31 @@ def _out_path(value: str) -> Path:
 def cmd_figure(args: argparse.Namespace) -> int:
     from icub_cpg.analysis.figures import FIGURES
 
-    if args.name not in FIGURES:
-        raise UsageError(f"NAME: unknown figure {args.name!r} (known: {', '.join(FIGURES)})")
+    known = (*FIGURES, *SIM_FIGURES)
+    if args.name not in known:
+        raise UsageError(f"NAME: unknown figure {args.name!r} (known: {', '.join(known)})")
     out = _out_path(args.out)
-    fig = FIGURES[args.name]()
+    if args.name in SIM_FIGURES:
+        from icub_cpg.cli.crawl import infant_features_figure
+
+        print("running the crawl speed sweep (10 simulated runs) ...", file=sys.stderr)
+        fig = infant_features_figure()
+    else:
+        fig = FIGURES[args.name]()
     fig.savefig(out, dpi=args.dpi)
     print(f"wrote {out}", file=sys.stderr)
     return 0
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
-    from icub_cpg.bench import bench_cpg, bench_physics
+    from icub_cpg.bench import bench_cpg, bench_crawl, bench_physics
 
     print("benchmarking the CPG network (numba vs numpy) ...", file=sys.stderr)
     result: dict[str, Any] = bench_cpg(batch=args.batch)
     print("benchmarking the physics (all fours, held) ...", file=sys.stderr)
     result.update(bench_physics())
-    result["crawl_realtime_factor"] = None  # crawling has not landed yet
+    print("benchmarking a full crawl (20 s) ...", file=sys.stderr)
+    result.update(bench_crawl())
     _emit(result, args.json)
     return 0
 
@@ -83,7 +94,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     f = sub.add_parser("figure", help="draw one of the seed's figures from real runs")
-    f.add_argument("name", metavar="NAME", help=f"one of: {', '.join(FIGURES)}")
+    f.add_argument("name", metavar="NAME", help=f"one of: {', '.join((*FIGURES, *SIM_FIGURES))}")
     f.add_argument("--out", required=True, help="output image (.png, .pdf or .svg)")
     f.add_argument("--dpi", type=int, default=120)
     f.set_defaults(func=cmd_figure)

@@ -6,7 +6,9 @@ Everything is packed into a few float64 arrays so that one call costs little:
   book-keeping of the drum-hit freeze and of the Eq 16 transitions.
 * ``P`` parameters, shape ``(B, NP, n)``: one row per parameter, one column per DoF.
 * ``CL`` clock state and parameters, shape ``(B, NCL)``.
-* ``C`` coupling entries, shape ``(nnz, 3)``: ``(i, j, k_ij)``, the sparse form of Eq 13.
+* ``C`` coupling entries, shape ``(nnz, 4)``: ``(i, j, k_ij cos phi_ij, k_ij sin phi_ij)``, the
+  sparse form of Eq 13 with optional phase biases: ``dz_i += k cos(phi) z_j + k sin(phi)
+  (x_j - y_j)``, i.e. ``k`` times ``z_j`` seen ``phi`` ahead; ``phi = 0`` is the seed's Eq 13.
 
 Integration scheme, per step of length ``dt`` (split into ``ceil(dt / 1 ms)`` substeps):
 
@@ -104,6 +106,8 @@ def _network_substep(s, p, cl, c, dt):
         i = int(c[e, 0])
         j = int(c[e, 1])
         s[CZ, i] += c[e, 2] * s[ZOLD, j]
+        if c[e, 3] != 0.0:
+            s[CZ, i] += c[e, 3] * (s[X, j] - s[Y, j])
 
     for i in range(n):
         # ---- discrete primitive, Eqs 3-5 (goal slaved to a rhythmic unit by Eq 15) ----

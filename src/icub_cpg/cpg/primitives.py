@@ -31,6 +31,9 @@ network).  Per DoF ``i`` it integrates
   phase holds.  The zones in which a behaviour requests them are in :mod:`icub_cpg.cpg.feedback`.
 * the drum-hit freeze, Eqs 1-2 (:meth:`MotorPrimitives.freeze`), with an unperturbed copy of
   ``(x, z)`` that the state is reset to once the copy comes back past the held position.
+* optional phase biases on the couplings (``coupling_phase``, cycles): ``k_ij z_j`` becomes
+  ``k_ij (z_j cos phi + (x_j - y_j) sin phi)``, which sets DoF i ``phi`` ahead of where Eq 13
+  alone would put it; all zero (the default) is the seed's Eq 13 exactly.
 * a clock (metronome): a unit Hopf oscillator per network, coupled one way into ``dz`` of any
   DoF by ``clock_coupling * sqrt(m) * z_clock(phase shifted by clock_phase cycles)``.
 
@@ -115,7 +118,7 @@ _BOUNDS: dict[str, tuple[float, bool]] = {
     "clock_a": (0.0, False),
 }
 
-PARAMETERS = (*_ROW, "omega", "clock_phase", "clock_omega", "clock_a", "coupling")
+PARAMETERS = (*_ROW, "omega", "clock_phase", "clock_omega", "clock_a", "coupling", "coupling_phase")
 """Every name :meth:`MotorPrimitives.set` accepts."""
 
 STATE_NAMES = ("x", "z", "y", "v", "h")
@@ -180,7 +183,9 @@ class MotorPrimitives:
         self._CL[:, K.CX] = 1.0
         self._CL[:, K.COM] = DEFAULTS["omega_swing"]
         self._CL[:, K.CA] = 5.0
-        self._C = np.zeros((0, 3))
+        self._C = np.zeros((0, 4))
+        self._coupling = np.zeros((self.n, self.n))
+        self._coupling_phase = np.zeros((self.n, self.n))
         self._phase = np.zeros((B, self.n))
         for name, value in DEFAULTS.items():
             if name in _ROW:
@@ -223,18 +228,25 @@ class MotorPrimitives:
             raise ValueError(f"{name}: expected a scalar per network, got shape {arr.shape}")
         return np.broadcast_to(arr, (self.batch,))
 
-    def _coupling_entries(self, value: Any) -> np.ndarray:
-        arr = _finite_array("coupling", value)
+    def _square(self, name: str, value: Any) -> np.ndarray:
+        arr = _finite_array(name, value)
         if arr.shape != (self.n, self.n):
-            raise ValueError(f"coupling: expected shape ({self.n}, {self.n}), got {arr.shape}")
-        i, j = np.nonzero(arr)
-        return np.column_stack([i, j, arr[i, j]]).astype(float)
+            raise ValueError(f"{name}: expected shape ({self.n}, {self.n}), got {arr.shape}")
+        return arr
 
-    def set(self, **params: Any) -> None:
+    def _coupling_entries(self, k: np.ndarray, phase: np.ndarray) -> np.ndarray:
+        i, j = np.nonzero(k)
+        ph = 2.0 * np.pi * phase[i, j]
+        kc = np.where(phase[i, j] == 0.0, k[i, j], k[i, j] * np.cos(ph))
+        return np.column_stack([i, j, kc, k[i, j] * np.sin(ph)]).astype(float)
+
+    def set(self, *, restart: bool = True, **params: Any) -> None:
         """Change parameters; scalars broadcast, arrays have shape ``(n,)`` (or ``(B, n)``).
 
         ``omega`` sets both ``omega_swing`` and ``omega_stance``.  A new ``goal`` resets the
-        go-command ``h`` of the DoFs whose goal changed (Eq 3).  Everything is validated
+        go-command ``h`` of the DoFs whose goal changed (Eq 3), starting a new bell-shaped
+        movement; with ``restart=False`` the goal moves without a restart, for goals that a
+        manager modulates continuously (steering, tracking).  Everything is validated
         before anything is changed: a bad value raises ``ValueError`` naming the parameter
         and leaves the network as it was.
         """
@@ -245,8 +257,8 @@ class MotorPrimitives:
             )
         staged: dict[str, np.ndarray] = {}
         for name, value in params.items():
-            if name == "coupling":
-                staged[name] = self._coupling_entries(value)
+            if name in ("coupling", "coupling_phase"):
+                staged[name] = self._square(name, value)
                 continue
             if name in ("clock_omega", "clock_a"):
                 arr = self._per_network(name, value)
@@ -264,18 +276,23 @@ class MotorPrimitives:
         if np.any(np.asarray(maxs) < np.asarray(mins)):
             raise ValueError("freeze_max_steps: must be >= freeze_min_steps")
 
+        if "coupling" in staged or "coupling_phase" in staged:
+            self._coupling = staged.get("coupling", self._coupling)
+            self._coupling_phase = staged.get("coupling_phase", self._coupling_phase)
+            self._C = self._coupling_entries(self._coupling, self._coupling_phase)
         for name, arr in staged.items():
-            if name == "coupling":
-                self._C = arr
-            elif name == "omega":
+            if name in ("coupling", "coupling_phase"):
+                continue
+            if name == "omega":
                 self._P[:, K.OSW, :] = arr
                 self._P[:, K.OST, :] = arr
             elif name == "mu":
                 self._seed_rhythm(arr)
                 self._P[:, K.MU, :] = arr
             elif name == "goal":
-                changed = self._P[:, K.G0, :] != arr
-                self._S[:, K.H, :][changed] = 0.0
+                if restart:
+                    changed = self._P[:, K.G0, :] != arr
+                    self._S[:, K.H, :][changed] = 0.0
                 self._P[:, K.G0, :] = arr
             elif name == "clock_phase":
                 self._phase[:] = arr
@@ -320,9 +337,9 @@ class MotorPrimitives:
             out = self._CL[:, K.COM if name == "clock_omega" else K.CA].copy()
             return out if self.batched else out[0]
         elif name == "coupling":
-            C = np.zeros((self.n, self.n))
-            C[self._C[:, 0].astype(int), self._C[:, 1].astype(int)] = self._C[:, 2]
-            return C
+            return self._coupling.copy()
+        elif name == "coupling_phase":
+            return self._coupling_phase.copy()
         elif name in _ROW:
             out = self._P[:, _ROW[name], :].copy()
         else:

@@ -45,8 +45,10 @@ def substep(S: np.ndarray, P: np.ndarray, CL: np.ndarray, C: np.ndarray, dt: flo
 
     zold = S[:, K.Z].copy()
     cz = np.zeros_like(zold)
-    for i, j, k in C:  # sequential, as in the kernel, so that sums round the same way
+    for i, j, k, kx in C:  # sequential, as in the kernel, so that sums round the same way
         cz[:, int(i)] += k * zold[:, int(j)]
+        if kx != 0.0:
+            cz[:, int(i)] += kx * (S[:, K.X, int(j)] - S[:, K.Y, int(j)])
 
     # discrete primitive with the Eq 15 slaved goal
     pp = P[:, K.P_]

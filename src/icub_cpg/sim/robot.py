@@ -142,6 +142,11 @@ class SimRobot:
         self._floor = floor
         self._torso_ids = {self.model.body(b).id for b in TORSO_BODIES}
         self._head_ids = {self.model.body(b).id for b in HEAD_BODIES}
+        self._watch_default = self._watched(())
+        from icub_cpg.sim.worlds import floor_normal
+
+        self._normal = floor_normal(self.model)
+        self._root = self.model.body("root_link").id
         self._hits: list[Hit] = []
         self.hit_log: list[Hit] = []
         self.hit_detector = None
@@ -371,10 +376,8 @@ class SimRobot:
 
     def upright_cosine(self) -> float:
         """Cosine between the root link's z axis and the floor normal (1: trunk upright)."""
-        from icub_cpg.sim.worlds import floor_normal
-
-        R = self.data.xmat[self.model.body("root_link").id].reshape(3, 3)
-        return float(R[:, 2] @ floor_normal(self.model))
+        R = self.data.xmat[self._root].reshape(3, 3)
+        return float(R[:, 2] @ self._normal)
 
     def stayed_up(self, posture: str) -> bool:
         """No torso or head on the floor and the root link in its posture's height band
@@ -391,22 +394,24 @@ class SimRobot:
 
     def torso_or_head_on_floor(self, allow: Sequence[str] = ()) -> bool:
         """Whether a torso or head body (other than those in ``allow``) touches the floor."""
-        m, d = self.model, self.data
-        watched = (self._torso_ids | self._head_ids) - {m.body(b).id for b in allow}
-        for c in d.contact[: d.ncon]:
-            if self._floor in (c.geom1, c.geom2):
-                other = c.geom2 if c.geom1 == self._floor else c.geom1
-                if m.geom_bodyid[other] in watched:
-                    return True
-        return False
+        d = self.data
+        if d.ncon == 0:
+            return False
+        watched = self._watch_default if not allow else self._watched(allow)
+        geom = d.contact.geom
+        on_floor = (geom[:, 0] == self._floor) | (geom[:, 1] == self._floor)
+        other = np.where(geom[:, 0] == self._floor, geom[:, 1], geom[:, 0])
+        return bool(np.any(on_floor & watched[other]))
+
+    def _watched(self, allow: Sequence[str]) -> np.ndarray:
+        m = self.model
+        bodies = (self._torso_ids | self._head_ids) - {m.body(b).id for b in allow}
+        return np.isin(m.geom_bodyid, list(bodies))
 
     def torso_height(self) -> float:
         """Height (m) of the root link above the floor, along the floor's normal."""
-        from icub_cpg.sim.worlds import floor_normal
-
-        n = floor_normal(self.model)
         floor_pos = self.model.geom_pos[self._floor]
-        return float(n @ (self.data.xpos[self.model.body("root_link").id] - floor_pos))
+        return float(self._normal @ (self.data.xpos[self._root] - floor_pos))
 
     def record_video(self, path: str | Path, width: int = 640, height: int = 480) -> None:
         """Start recording an MP4 of the run (30 fps) from the tracking camera."""

@@ -1,0 +1,95 @@
+"""Every measurement behind the crawling results, in one run: writes docs/results/crawl.json
+and docs/results/crawl.md.  Takes ~5 min on 2 cores:
+
+    .venv/bin/python experiments/crawl_report.py
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from icub_cpg.analysis.gait_plots import infant_stats
+from icub_cpg.cli.crawl import INFANT_STANCES, run_many
+
+OUT = Path(__file__).resolve().parent.parent / "docs" / "results"
+SEEDS10 = tuple(range(10))
+
+
+def _rate(rs: list[dict]) -> dict:
+    return {
+        "runs": len(rs),
+        "falls": sum(r["fell"] for r in rs),
+        "distance_m_mean": float(np.mean([r["distance_m"] for r in rs])),
+        "distance_m_min": float(np.min([r["distance_m"] for r in rs])),
+    }
+
+
+def main() -> None:
+    jobs, tags = [], []
+
+    def add(tag: str, kw: dict, seed: int, T: float, slope: float = 0.0, fault=None, push=0.0):
+        jobs.append((kw, seed, T, slope, fault, push))
+        tags.append(tag)
+
+    for s in (0, 1, 2):
+        add("default_60s", {}, s, 60.0)
+    for fb in (True, False):
+        for s in SEEDS10:
+            add(f"slope8_fb{int(fb)}", {"feedback": fb}, s, 20.0, slope=8.0)
+            add(f"push3_fb{int(fb)}", {"feedback": fb}, s, 20.0, push=3.0)
+    for t in (0.3, -0.3):
+        for s in (0, 1):
+            add(f"turn{t:+.1f}", {"turn": t}, s, 30.0)
+    for limb in ("left_arm", "right_arm", "left_leg", "right_leg"):
+        add(f"fault_{limb}", {}, 0, 30.0, fault=limb)
+    for st in INFANT_STANCES:
+        for s in (0, 1):
+            add(f"speed_{st}", {"stance_s": st}, s, 20.0)
+    for kw in ({"stance_s": 0.6, "step_amplitude": 0.35}, {"arm_lead": 0.2}):
+        for s in (0, 1):
+            add("setting_" + ",".join(f"{k}={v}" for k, v in kw.items()), kw, s, 20.0)
+    results = run_many(jobs, label="crawl report")
+    by: dict[str, list[dict]] = {}
+    for tag, r in zip(tags, results, strict=True):
+        by.setdefault(tag, []).append(r)
+    report = {"runs": by}
+    report["feedback_pays"] = {k: _rate(by[k]) for k in by if k.startswith(("slope8", "push3"))}
+    report["infant"] = infant_stats([r for k in by if k.startswith("speed_") for r in by[k]])
+    OUT.mkdir(parents=True, exist_ok=True)
+    (OUT / "crawl.json").write_text(json.dumps(report, indent=1, default=str))
+
+    def fmt(v):
+        if v is None or (isinstance(v, float) and not math.isfinite(v)):
+            return "-"
+        return f"{v:.3g}" if isinstance(v, float) else str(v)
+
+    lines = ["# Crawling results", "", "Produced by `.venv/bin/python experiments/crawl_report.py`.", "",
+             "| runs | seed | distance m | speed m/s | heading deg | fell (s) | duty min | "
+             "phase LA/RA/RL vs LL | hands lead s | radius m | rt factor | ctrl share |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]  # fmt: skip
+    for tag, rs in by.items():
+        for r in rs:
+            duty = [v for v in r["duty_factor"].values() if v is not None]
+            ph = r["phase"]
+            lines.append(
+                f"| {tag} | {r['seed']} | {fmt(r['distance_m'])} | {fmt(r['speed_mps'])} | "
+                f"{fmt(r['heading_change_deg'])} | {fmt(r['fell_at_s']) if r['fell'] else 'no'} | "
+                f"{fmt(min(duty) if duty else None)} | {fmt(ph['left_arm'])}/{fmt(ph['right_arm'])}/"
+                f"{fmt(ph['right_leg'])} | {fmt(r['hands_lead_s'])} | {fmt(r['turning_radius_m'])} | "
+                f"{fmt(r['realtime_factor'])} | {fmt(r['controller_share'])} |"
+            )
+    lines += ["", "## Feedback on vs off (10 seeds, 20 s)", "", "| condition | falls | mean distance m |",
+              "|---|---|---|"]  # fmt: skip
+    for k, v in report["feedback_pays"].items():
+        lines.append(f"| {k} | {v['falls']}/{v['runs']} | {v['distance_m_mean']:.3f} |")
+    lines += ["", "## Infant features (speed sweep)", "", json.dumps(report["infant"], indent=1)]
+    (OUT / "crawl.md").write_text("\n".join(lines) + "\n")
+    print((OUT / "crawl.md").read_text())
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,192 @@
+"""Gait measurements from what a body senses: touch forces and the base pose.
+
+Nothing here reads the oscillators: a limb is in stance while its touch force says so
+(hysteresis ``on_n`` / ``off_n``; contacts or gaps shorter than ``min_s`` are merged away),
+and distance and heading come from the base pose.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+LIMBS = ("left_arm", "right_arm", "left_leg", "right_leg")
+
+
+def contacts(force: np.ndarray, on_n: float = 10.0, off_n: float = 5.0) -> np.ndarray:
+    """Boolean stance signal per sample from touch forces (hysteresis), same shape."""
+    f = np.asarray(force, float)
+    out = np.zeros(f.shape, bool)
+    state = f[0] > on_n
+    for k in range(len(f)):
+        state = np.where(state, f[k] > off_n, f[k] > on_n)
+        out[k] = state
+    return out
+
+
+def _runs(flag: np.ndarray) -> list[tuple[int, int, bool]]:
+    """(start, stop, value) of the constant runs of a boolean signal."""
+    edges = np.nonzero(np.diff(flag.astype(int)))[0] + 1
+    bounds = [0, *edges.tolist(), len(flag)]
+    return [(a, b, bool(flag[a])) for a, b in itertools.pairwise(bounds)]
+
+
+def clean(flag: np.ndarray, min_samples: int) -> np.ndarray:
+    """Merge runs shorter than ``min_samples`` into their neighbours (contact chatter)."""
+    f = flag.copy()
+    changed = True
+    while changed:
+        changed = False
+        runs = _runs(f)
+        for i, (a, b, v) in enumerate(runs):
+            if b - a < min_samples and 0 < i < len(runs) - 1:
+                f[a:b] = not v
+                changed = True
+                break
+    return f
+
+
+@dataclass(frozen=True)
+class LimbGait:
+    """One limb's stance/swing timing from its touch signal."""
+
+    duty_factor: float
+    stance_s: float
+    swing_s: float
+    touchdowns: np.ndarray  # times (s)
+    liftoffs: np.ndarray  # times (s)
+
+
+def limb_gait(t: np.ndarray, stance: np.ndarray) -> LimbGait:
+    """Timing of one limb; complete phases only (the partial first and last are dropped)."""
+    runs = _runs(stance)[1:-1]
+    st = [t[b - 1] - t[a] + (t[1] - t[0]) for a, b, v in runs if v]
+    sw = [t[b - 1] - t[a] + (t[1] - t[0]) for a, b, v in runs if not v]
+    td = np.array([t[a] for a, _, v in runs if v])
+    lo = np.array([t[a] for a, _, v in runs if not v])
+    if len(td) >= 2:  # duty factor over whole cycles, touchdown to touchdown
+        i0, i1 = np.searchsorted(t, td[0]), np.searchsorted(t, td[-1])
+        duty = float(np.mean(stance[i0:i1]))
+    else:
+        duty = float(np.mean(stance))
+    return LimbGait(
+        duty_factor=duty,
+        stance_s=float(np.mean(st)) if st else math.nan,
+        swing_s=float(np.mean(sw)) if sw else math.nan,
+        touchdowns=td,
+        liftoffs=lo,
+    )
+
+
+def circular_mean(cycles: np.ndarray) -> float:
+    """Mean of phases in cycles, in [0, 1)."""
+    c = np.asarray(cycles, float)
+    if c.size == 0:
+        return math.nan
+    return float(np.angle(np.mean(np.exp(2j * np.pi * c))) / (2 * np.pi) % 1.0)
+
+
+def lag_cycles(events: np.ndarray, reference: np.ndarray) -> float:
+    """Mean lag of ``events`` behind the preceding ``reference`` events, in cycles [0, 1)."""
+    if len(reference) < 2 or len(events) == 0:
+        return math.nan
+    lags = []
+    for e in events:
+        k = np.searchsorted(reference, e, side="right") - 1
+        if 0 <= k < len(reference) - 1:
+            period = reference[k + 1] - reference[k]
+            lags.append((e - reference[k]) / period)
+    return circular_mean(np.array(lags))
+
+
+def heading(quat: np.ndarray) -> float:
+    """Crawling direction (rad) of root-link quaternions (w, x, y, z); root x points back."""
+    w, x, y, z = np.asarray(quat, float).T
+    return np.arctan2(-(2.0 * (x * y + w * z)), -(1.0 - 2.0 * (y * y + z * z)))
+
+
+@dataclass(frozen=True)
+class GaitSummary:
+    """What ``icub-cpg crawl --json`` reports about a run."""
+
+    distance_m: float
+    speed_mps: float
+    heading_change_deg: float
+    duty_factor: dict[str, float]
+    swing_s: dict[str, float]
+    stance_s: dict[str, float]
+    phase: dict[str, float]
+    cycle_s: float
+    hands_lead_s: float
+    turning_radius_m: float
+
+    def as_dict(self) -> dict[str, object]:
+        return {k: getattr(self, k) for k in self.__dataclass_fields__}
+
+
+def summarize(
+    t: np.ndarray,
+    touch: np.ndarray,
+    base_pos: np.ndarray,
+    base_quat: np.ndarray,
+    on_n: float = 10.0,
+    off_n: float = 5.0,
+    min_s: float = 0.05,
+    skip_s: float = 2.0,
+) -> GaitSummary:
+    """Gait figures of a crawl: ``touch`` (T, 4) N, ``base_pos`` (T, 3), ``base_quat`` (T, 4).
+
+    Distance is measured along the initial heading over the whole run; speed over the run
+    after the first ``skip_s`` seconds (start-up); timing from the touch signals after it.
+    """
+    t = np.asarray(t, float)
+    dt = t[1] - t[0]
+    h = heading(base_quat)
+    h0 = h[0]
+    d = base_pos[-1, :2] - base_pos[0, :2]
+    fwd = np.array([math.cos(h0), math.sin(h0)])
+    distance = float(d @ fwd)
+    k0 = min(round(skip_s / dt), len(t) - 2)
+    d_run = (base_pos[-1, :2] - base_pos[k0, :2]) @ fwd
+    speed = float(d_run / (t[-1] - t[k0])) if t[-1] > t[k0] else math.nan
+    turn = float(np.unwrap(h)[-1] - h0)
+    path = float(np.sum(np.linalg.norm(np.diff(base_pos[k0:, :2], axis=0), axis=1)))
+    radius = abs(path / (np.unwrap(h)[-1] - np.unwrap(h)[k0])) if abs(turn) > 0.2 else math.inf
+
+    stance = np.zeros(touch.shape, bool)
+    gaits = {}
+    for i, limb in enumerate(LIMBS):
+        c = clean(contacts(touch[k0:, i], on_n, off_n), max(1, round(min_s / dt)))
+        stance[k0:, i] = c
+        gaits[limb] = limb_gait(t[k0:], c)
+    ref = gaits["left_leg"].touchdowns
+    cycle = float(np.median(np.diff(ref))) if len(ref) >= 2 else math.nan
+    phase = {limb: lag_cycles(g.touchdowns, ref) for limb, g in gaits.items()}
+    phase["left_leg"] = 0.0 if len(ref) else math.nan
+    # hands swing first: lift-off of each hand before that of its diagonal knee
+    leads = []
+    for hand, knee in (("left_arm", "right_leg"), ("right_arm", "left_leg")):
+        lo_h, lo_k = gaits[hand].liftoffs, gaits[knee].liftoffs
+        for e in lo_k:
+            prior = (
+                lo_h[(lo_h <= e + 0.5 * cycle) & (lo_h >= e - 0.5 * cycle)]
+                if cycle == cycle
+                else []
+            )
+            if len(prior):
+                leads.append(float(e - prior[np.argmin(np.abs(prior - e))]))
+    return GaitSummary(
+        distance_m=distance,
+        speed_mps=speed,
+        heading_change_deg=math.degrees(turn),
+        duty_factor={k: g.duty_factor for k, g in gaits.items()},
+        swing_s={k: g.swing_s for k, g in gaits.items()},
+        stance_s={k: g.stance_s for k, g in gaits.items()},
+        phase=phase,
+        cycle_s=cycle,
+        hands_lead_s=float(np.mean(leads)) if leads else math.nan,
+        turning_radius_m=radius,
+    )

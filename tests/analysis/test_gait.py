@@ -1,0 +1,69 @@
+"""Gait measurements on synthetic touch signals whose timing is known exactly."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from icub_cpg.analysis.gait import clean, contacts, heading, lag_cycles, summarize
+
+DT = 0.01
+
+
+def _touch(t: np.ndarray, period: float, duty: float, lag: float) -> np.ndarray:
+    """100 N while in stance: stance starts at phase `lag` and lasts `duty` of the cycle."""
+    ph = (t / period - lag) % 1.0
+    return np.where(ph < duty, 100.0, 0.0)
+
+
+def _quat_for_heading(h: float) -> np.ndarray:
+    # root x points backwards: the robot heads along -x_root; yaw of the root = h + pi
+    yaw = h + math.pi
+    return np.array([math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)])
+
+
+def test_summary_of_a_trot() -> None:
+    t = np.arange(0, 20, DT)
+    period, duty = 1.2, 0.7
+    lags = {"left_arm": 0.5, "right_arm": 0.0, "left_leg": 0.0, "right_leg": 0.5}
+    touch = np.column_stack([_touch(t, period, duty, lags[k]) for k in lags])
+    pos = np.column_stack([0.06 * t, np.zeros_like(t), np.full_like(t, 0.38)])
+    quat = np.tile(_quat_for_heading(0.0), (len(t), 1))
+    s = summarize(t, touch, pos, quat)
+    assert s.speed_mps == pytest.approx(0.06, rel=1e-6)
+    assert s.distance_m == pytest.approx(0.06 * t[-1], rel=1e-6)
+    assert abs(s.heading_change_deg) < 1e-6
+    assert s.cycle_s == pytest.approx(period, abs=DT)
+    for limb in lags:
+        assert s.duty_factor[limb] == pytest.approx(duty, abs=0.02)
+        assert s.stance_s[limb] == pytest.approx(duty * period, abs=2 * DT)
+        assert s.swing_s[limb] == pytest.approx((1 - duty) * period, abs=2 * DT)
+        d = (s.phase[limb] - lags[limb]) % 1.0
+        assert min(d, 1 - d) < 0.02
+
+
+def test_turning_radius_of_a_circle() -> None:
+    t = np.arange(0, 30, DT)
+    R, w = 1.5, 0.05  # m, rad/s
+    h = w * t
+    pos = np.column_stack([R * np.sin(h), R * (1 - np.cos(h)), np.full_like(t, 0.38)])
+    quat = np.array([_quat_for_heading(x) for x in h])
+    touch = np.full((len(t), 4), 100.0)
+    s = summarize(t, touch, pos, quat)
+    assert s.heading_change_deg == pytest.approx(math.degrees(w * t[-1]), abs=0.1)
+    assert s.turning_radius_m == pytest.approx(R, rel=0.01)
+
+
+def test_hysteresis_and_chatter() -> None:
+    f = np.array([0, 12, 8, 6, 4, 6, 12, 0, 0], float)
+    assert contacts(f, on_n=10, off_n=5).tolist() == [0, 1, 1, 1, 0, 0, 1, 0, 0]
+    flag = np.array([1, 1, 1, 0, 1, 1, 1, 0, 0, 0, 0], bool)
+    assert clean(flag, 2).tolist() == [1, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0]
+
+
+def test_lag_and_heading_helpers() -> None:
+    ref = np.arange(0, 10, 1.0)
+    assert lag_cycles(ref + 0.25, ref) == pytest.approx(0.25)
+    assert heading(_quat_for_heading(0.3)) == pytest.approx(0.3)
