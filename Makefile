@@ -21,8 +21,8 @@ demo: $(STAMP)
 	@echo "demo outputs are in out/ (crawl.mp4 when a renderer is available, crawl_gait.png, crawl.json)"
 
 lint: $(STAMP)
-	$(BIN)/ruff check src tests benchmarks
-	$(BIN)/ruff format --check src tests benchmarks
+	$(BIN)/ruff check src tests benchmarks experiments
+	$(BIN)/ruff format --check src tests benchmarks experiments
 
 test: lint
 	$(BIN)/python -m pytest

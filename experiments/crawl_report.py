@@ -67,23 +67,27 @@ def main() -> None:
             return "-"
         return f"{v:.3g}" if isinstance(v, float) else str(v)
 
-    lines = ["# Crawling results", "", "Produced by `.venv/bin/python experiments/crawl_report.py`.", "",
-             "| runs | seed | distance m | speed m/s | heading deg | fell (s) | duty min | "
-             "phase LA/RA/RL vs LL | hands lead s | radius m | rt factor | ctrl share |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]  # fmt: skip
+    lines = [
+        "# Crawling results",
+        "",
+        "Produced by `.venv/bin/python experiments/crawl_report.py`.",
+        "",
+        "| runs | seed | distance m | speed m/s | heading deg | fell (s) | duty min | "
+        "phase LA/RA/RL vs LL | hands lead s | radius m | rt factor | ctrl share |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
     for tag, rs in by.items():
         for r in rs:
             duty = [v for v in r["duty_factor"].values() if v is not None]
-            ph = r["phase"]
-            lines.append(
-                f"| {tag} | {r['seed']} | {fmt(r['distance_m'])} | {fmt(r['speed_mps'])} | "
-                f"{fmt(r['heading_change_deg'])} | {fmt(r['fell_at_s']) if r['fell'] else 'no'} | "
-                f"{fmt(min(duty) if duty else None)} | {fmt(ph['left_arm'])}/{fmt(ph['right_arm'])}/"
-                f"{fmt(ph['right_leg'])} | {fmt(r['hands_lead_s'])} | {fmt(r['turning_radius_m'])} | "
-                f"{fmt(r['realtime_factor'])} | {fmt(r['controller_share'])} |"
-            )
-    lines += ["", "## Feedback on vs off (10 seeds, 20 s)", "", "| condition | falls | mean distance m |",
-              "|---|---|---|"]  # fmt: skip
+            ph = "/".join(fmt(r["phase"][k]) for k in ("left_arm", "right_arm", "right_leg"))
+            fell = fmt(r["fell_at_s"]) if r["fell"] else "no"
+            cells = [tag, r["seed"], fmt(r["distance_m"]), fmt(r["speed_mps"]),
+                     fmt(r["heading_change_deg"]), fell, fmt(min(duty) if duty else None), ph,
+                     fmt(r["hands_lead_s"]), fmt(r["turning_radius_m"]),
+                     fmt(r["realtime_factor"]), fmt(r["controller_share"])]  # fmt: skip
+            lines.append("| " + " | ".join(str(c) for c in cells) + " |")
+    lines += ["", "## Feedback on vs off (10 seeds, 20 s)", "",
+              "| condition | falls | mean distance m |", "|---|---|---|"]  # fmt: skip
     for k, v in report["feedback_pays"].items():
         lines.append(f"| {k} | {v['falls']}/{v['runs']} | {v['distance_m_mean']:.3f} |")
     lines += ["", "## Infant features (speed sweep)", "", json.dumps(report["infant"], indent=1)]
