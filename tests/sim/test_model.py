@@ -31,17 +31,12 @@ from icub_cpg.sim.worlds import Flat, initial_state  # noqa: E402
 ROBOTS = ["iCubGazeboV2_5", "iCubGazeboV2_7"]
 
 
-@pytest.fixture(scope="module", autouse=True)
-def _cache(tmp_path_factory):
-    mp = pytest.MonkeyPatch()
-    mp.setenv("ICUB_CPG_CACHE", str(tmp_path_factory.mktemp("icub_cache")))
-    yield
-    mp.undo()
-
-
 @pytest.fixture(scope="module", params=ROBOTS)
 def robot(request):
     return request.param, build_model(request.param)
+
+
+pytestmark = pytest.mark.usefixtures("fresh_cache")
 
 
 def _urdf_joints(name):

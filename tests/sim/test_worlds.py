@@ -31,14 +31,6 @@ from icub_cpg.sim.worlds import (  # noqa: E402
 )
 
 
-@pytest.fixture(scope="module", autouse=True)
-def _cache(tmp_path_factory):
-    mp = pytest.MonkeyPatch()
-    mp.setenv("ICUB_CPG_CACHE", str(tmp_path_factory.mktemp("icub_cache")))
-    yield
-    mp.undo()
-
-
 @pytest.fixture(scope="module")
 def drums():
     w = DrumStand()
@@ -84,6 +76,9 @@ def test_all_fours_on_slope_rests(degrees):
     assert min(touch) > 5.0, touch
     n = floor_normal(model)
     assert 0.25 < float(data.qpos[0:3] @ n) < 0.5  # torso height above the plane
+
+
+pytestmark = pytest.mark.usefixtures("fresh_cache")
 
 
 def test_objects_at_positions():
