@@ -143,6 +143,7 @@ class Crawler:
         self._no_contact_stance = np.zeros(4)
         self._distrust = np.zeros(4, bool)
         self._max_force: np.ndarray | None = None
+        self._sent_modes = np.zeros(4, int)
         self._was_stance = np.zeros(4, bool)
         self._lifted = np.zeros(4, bool)  # has left the ground during this swing
         self._landed = np.zeros(4, bool)  # has been on the ground during this stance
@@ -322,9 +323,11 @@ class Crawler:
             held = modes == STOP
             self._stop_time = np.where(held, self._stop_time + self.control_dt, 0.0)
             modes[self._stop_time > self.params.max_stop_s] = NONE
-        all_modes = np.zeros(len(CRAWL_DOFS), int)
-        all_modes[idx] = modes
-        mp.transition(all_modes)
+        if not np.array_equal(modes, self._sent_modes):  # re-send only on a change
+            all_modes = np.zeros(len(CRAWL_DOFS), int)
+            all_modes[idx] = modes
+            mp.transition(all_modes)
+            self._sent_modes = modes
         out = mp.step()
         targets = self.posture.copy()
         targets[self.dof_index] = SIGN * out

@@ -127,9 +127,10 @@ def _network_substep(s, p, cl, c, dt):
         s[Y, i] = y
 
         # ---- inputs on dz: coupling (Eq 13), clock, feedback (Eq 16) ----
-        amp = p[AMP, i]
-        zshift = zc * p[CPC, i] - xc * p[CPS, i]
-        inp = s[CZ, i] + p[KC, i] * amp * zshift + p[U, i]
+        inp = s[CZ, i] + p[U, i]
+        kc = p[KC, i]
+        if kc != 0.0:  # one-way coupling from the clock, phase-shifted
+            inp += kc * p[AMP, i] * (zc * p[CPC, i] - xc * p[CPS, i])
 
         # ---- the unperturbed copy while frozen (Eqs 1-2 are applied to the real state) ----
         frozen = s[FROZEN, i] > 0.5
