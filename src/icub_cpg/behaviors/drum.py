@@ -72,7 +72,7 @@ SEND_LEAD = 0.6
 LEAD_IN = 2.0
 """Seconds before the first bar (head turns to the drums, eyes find them, limbs go to hover)."""
 NOD_AMPLITUDE = 0.06
-VISION_PERIOD = 1.0
+VISION_PERIOD = 2.0
 RESTART = 0.1
 REFRACTORY = 0.4
 """Beats after a limb's hit during which further hits of that limb do not freeze it again."""
@@ -589,32 +589,43 @@ def evaluate(
     """Match heard hits (drum, time[, part]) to scheduled beats on the same drum.
 
     A scheduled beat is hit if a heard hit on its drum lies within ``window`` s (or a quarter
-    beat, whichever is smaller) and is not matched to another beat; beats later than ``end``
-    minus that window are not counted.  Returns the ``icub-cpg drum`` JSON keys.
+    beat, whichever is smaller) and is not matched to another beat.  Beats within that window
+    of ``end`` are not owed (neither counted nor missed), but a hit for one of them is not an
+    extra hit either.  Returns the ``icub-cpg drum`` JSON keys.
     """
-    due = sorted((s for s in scheduled if s.time is not None), key=lambda s: s.time)
+    timed = [s for s in scheduled if s.time is not None]
+    due = [(s, float(s.time)) for s in timed]
+    if len(timed) >= 2:  # beats the clock had not yet passed: project them on its steady cycle
+        slope, offset = np.polyfit([s.c for s in timed], [s.time for s in timed], 1)
+        due += [(s, float(offset + slope * s.c)) for s in scheduled if s.time is None]
+    due.sort(key=lambda st: st[1])
     heard_l = sorted(((h[0], float(h[1]), h[2] if len(h) > 2 else None) for h in heard),
                      key=lambda h: h[1])  # fmt: skip
     used = [False] * len(heard_l)
     hits, errors, missed = [], [], 0
     counted = 0
-    for s in due:
+    for s, when in due:
         w = min(window, 0.25 / s.tempo)
-        if s.time > end - w:
+        if when > end + w:
             continue
-        counted += 1
+        at_edge = when > end - w  # too close to the end to be owed: neither counted nor missed
         best, bi = None, -1
         for i, (drum, t, _p) in enumerate(heard_l):
-            if used[i] or drum != s.drum or abs(t - s.time) > w:
+            if used[i] or drum != s.drum or abs(t - when) > w:
                 continue
-            if best is None or abs(t - s.time) < abs(best - s.time):
+            if best is None or abs(t - when) < abs(best - when):
                 best, bi = t, i
+        if at_edge:
+            if bi >= 0:
+                used[bi] = True  # a hit for this beat is not an extra hit either
+            continue
+        counted += 1
         if bi < 0:
             missed += 1
             continue
         used[bi] = True
-        errors.append(abs(best - s.time) * 1000.0)
-        hits.append({"part": s.part, "drum": s.drum, "time_s": best, "scheduled_s": s.time})
+        errors.append(abs(best - when) * 1000.0)
+        hits.append({"part": s.part, "drum": s.drum, "time_s": best, "scheduled_s": when})
     extra = []
     for i, (drum, t, p) in enumerate(heard_l):
         if not used[i] and t <= end:
