@@ -7,7 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from icub_cpg.analysis.gait import clean, contacts, heading, lag_cycles, summarize
+from icub_cpg.analysis.gait import clean, contacts, lag_cycles, summarize
+from icub_cpg.robot.icub import base_heading
 
 DT = 0.01
 
@@ -66,4 +67,4 @@ def test_hysteresis_and_chatter() -> None:
 def test_lag_and_heading_helpers() -> None:
     ref = np.arange(0, 10, 1.0)
     assert lag_cycles(ref + 0.25, ref) == pytest.approx(0.25)
-    assert heading(_quat_for_heading(0.3)) == pytest.approx(0.3)
+    assert base_heading(_quat_for_heading(0.3)) == pytest.approx(0.3)

@@ -12,7 +12,8 @@ from hypothesis import strategies as st
 from icub_cpg.cpg import PARAMETERS, MotorPrimitives
 
 N = 4
-ARRAY_PARAMS = [p for p in PARAMETERS if p not in ("coupling", "clock_omega", "clock_a")]
+MATRIX_PARAMS = ("coupling", "coupling_phase")
+ARRAY_PARAMS = [p for p in PARAMETERS if p not in (*MATRIX_PARAMS, "clock_omega", "clock_a")]
 POSITIVE = {"a", "b", "p", "d"}
 NON_NEGATIVE = {"omega", "omega_swing", "omega_stance", "f", "F", "alpha_x", "alpha_y"}
 
@@ -37,6 +38,17 @@ def test_non_finite_values_are_refused_by_name(name: str, bad: float, where: int
     shape=st.lists(st.integers(1, 6), min_size=1, max_size=3).filter(lambda s: s != [N]),
 )
 def test_wrong_shapes_are_refused_by_name(name: str, shape: list[int]) -> None:
+    mp = MotorPrimitives(n=N)
+    with pytest.raises(ValueError, match=rf"^{name}:"):
+        mp.set(**{name: np.zeros(shape)})
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    name=st.sampled_from(MATRIX_PARAMS),
+    shape=st.lists(st.integers(1, 6), min_size=1, max_size=3).filter(lambda s: s != [N, N]),
+)
+def test_matrix_parameters_refuse_wrong_shapes(name: str, shape: list[int]) -> None:
     mp = MotorPrimitives(n=N)
     with pytest.raises(ValueError, match=rf"^{name}:"):
         mp.set(**{name: np.zeros(shape)})

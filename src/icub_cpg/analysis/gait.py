@@ -13,6 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from icub_cpg.robot.icub import base_heading
+
 LIMBS = ("left_arm", "right_arm", "left_leg", "right_leg")
 
 
@@ -102,12 +104,6 @@ def lag_cycles(events: np.ndarray, reference: np.ndarray) -> float:
     return circular_mean(np.array(lags))
 
 
-def heading(quat: np.ndarray) -> float:
-    """Crawling direction (rad) of root-link quaternions (w, x, y, z); root x points back."""
-    w, x, y, z = np.asarray(quat, float).T
-    return np.arctan2(-(2.0 * (x * y + w * z)), -(1.0 - 2.0 * (y * y + z * z)))
-
-
 @dataclass(frozen=True)
 class GaitSummary:
     """What ``icub-cpg crawl --json`` reports about a run."""
@@ -144,7 +140,7 @@ def summarize(
     """
     t = np.asarray(t, float)
     dt = t[1] - t[0]
-    h = heading(base_quat)
+    h = base_heading(base_quat)
     h0 = h[0]
     d = base_pos[-1, :2] - base_pos[0, :2]
     fwd = np.array([math.cos(h0), math.sin(h0)])

@@ -37,7 +37,7 @@ import numpy as np
 
 from icub_cpg.cpg import TROT, MotorPrimitives, embed, eq16_modes
 from icub_cpg.cpg.feedback import NONE, STOP
-from icub_cpg.robot.icub import CRAWL_DOFS, JOINT_NAMES, LIMBS, posture_vector
+from icub_cpg.robot.icub import CRAWL_DOFS, JOINT_NAMES, LIMBS, base_heading, posture_vector
 from icub_cpg.robot.protocol import Reading, Robot
 
 PITCH = (0, 4, 8, 12)  # pitch oscillators of left_arm, right_arm, left_leg, right_leg
@@ -52,12 +52,8 @@ HEADING_TURN_LIMIT = 0.1  # largest turn input the heading hold uses (rad)
 
 
 def heading(quat: np.ndarray) -> float:
-    """Crawling direction (rad, about the vertical) of a root-link quaternion (w, x, y, z):
-    the root link's x axis points backwards."""
-    w, x, y, z = quat
-    fwd_x = -(1.0 - 2.0 * (y * y + z * z))
-    fwd_y = -(2.0 * (x * y + w * z))
-    return math.atan2(fwd_y, fwd_x)
+    """Crawling direction (rad) of a root-link quaternion (w, x, y, z)."""
+    return float(base_heading(quat))
 
 
 def _check(name: str, value: float, lo: float, hi: float) -> float:

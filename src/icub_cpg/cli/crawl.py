@@ -121,17 +121,6 @@ def summary(rec: CrawlRun) -> dict[str, Any]:
     }
 
 
-def _file(flag: str, value: str | None, suffixes: tuple[str, ...]) -> Path | None:
-    if value is None:
-        return None
-    path = Path(value)
-    if path.suffix.lower() not in suffixes:
-        raise ValueError(f"{flag}: expected a {' or '.join(suffixes)} file name, got {value!r}")
-    if path.parent != Path() and not path.parent.is_dir():
-        raise ValueError(f"{flag}: folder {str(path.parent)!r} does not exist")
-    return path
-
-
 def params_from_args(args: argparse.Namespace) -> Any:
     from icub_cpg.behaviors.crawl import CrawlParams
 
@@ -163,9 +152,11 @@ def cmd_crawl(args: argparse.Namespace) -> dict[str, Any]:
     if not math.isfinite(args.push) or abs(args.push) > 100:
         raise ValueError(f"--push: expected an impulse within +-100 N s, got {args.push!r}")
     params = params_from_args(args)
-    video = _file("--video", args.video, (".mp4",))
-    plot = _file("--plot", args.plot, (".png", ".pdf", ".svg"))
-    log = _file("--log", args.log, (".npz", ".csv"))
+    from icub_cpg.cli.sim_commands import output_path
+
+    video = output_path("--video", args.video, (".mp4",))
+    plot = output_path("--plot", args.plot, (".png", ".pdf", ".svg"))
+    log = output_path("--log", args.log, (".npz", ".csv"))
     world = Slope(args.slope) if args.slope else Flat()
     rec, crawler = crawl_once(params, args.duration, world=world, model=args.model, seed=args.seed,
                               push_ns=args.push, touch_fault=args.touch_fault, video=video,

@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 import sys
 import time
-from pathlib import Path
 from typing import Any
 
 MOVE_DRUM = "snare"
@@ -19,7 +18,7 @@ def cmd_drum(args: argparse.Namespace) -> dict[str, Any]:
     from icub_cpg.behaviors.drum import DrumBehavior, evaluate
     from icub_cpg.behaviors.loop import CONTROL_DT, run
     from icub_cpg.behaviors.score import load_score
-    from icub_cpg.cli.sim_commands import start_video, video_path
+    from icub_cpg.cli.sim_commands import output_path, start_video, video_path
     from icub_cpg.robot.safety import SafeRobot
     from icub_cpg.sim.robot import SimRobot
     from icub_cpg.sim.worlds import DrumStand
@@ -28,9 +27,7 @@ def cmd_drum(args: argparse.Namespace) -> dict[str, Any]:
     if not 0 < args.duration <= 600:
         raise ValueError(f"--duration: expected 0 to 600 s, got {args.duration!r}")
     video = video_path(args.video)
-    plot = Path(args.plot) if args.plot else None
-    if plot is not None and plot.suffix.lower() not in (".png", ".pdf", ".svg"):
-        raise ValueError(f"--plot: expected a .png, .pdf or .svg file name, got {args.plot!r}")
+    plot = output_path("--plot", args.plot, (".png", ".pdf", ".svg"))
     robot = SimRobot(DrumStand(), seed=args.seed)
     recording = start_video(robot, video)
     behavior = DrumBehavior(

@@ -10,7 +10,6 @@ import argparse
 import json
 import sys
 from collections.abc import Sequence
-from pathlib import Path
 from typing import Any, NoReturn
 
 SIM_FIGURES = ("infant-features",)
@@ -46,22 +45,15 @@ def _emit(result: dict[str, Any], as_json: bool) -> None:
         sys.stdout.write(f"{k}: {v:.4g}\n" if isinstance(v, float) else f"{k}: {v}\n")
 
 
-def _out_path(value: str) -> Path:
-    path = Path(value)
-    if path.suffix.lower() not in (".png", ".pdf", ".svg"):
-        raise UsageError(f"--out: expected a .png, .pdf or .svg file name, got {value!r}")
-    if path.parent != Path() and not path.parent.is_dir():
-        raise UsageError(f"--out: folder {str(path.parent)!r} does not exist")
-    return path
-
-
 def cmd_figure(args: argparse.Namespace) -> int:
     from icub_cpg.analysis.figures import FIGURES
 
     known = (*FIGURES, *SIM_FIGURES)
     if args.name not in known:
         raise UsageError(f"NAME: unknown figure {args.name!r} (known: {', '.join(known)})")
-    out = _out_path(args.out)
+    from icub_cpg.cli.sim_commands import output_path
+
+    out = output_path("--out", args.out, (".png", ".pdf", ".svg"))
     if args.name in SIM_FIGURES:
         from icub_cpg.cli.crawl import infant_features_figure
 

@@ -25,16 +25,21 @@ def world_from_name(value: str) -> Any:
     raise ValueError(f"WORLD: expected flat, slope:DEG or drums, got {value!r}")
 
 
-def video_path(value: str | None) -> Path | None:
-    """Check a ``--video`` file name before a long run starts."""
+def output_path(flag: str, value: str | None, suffixes: tuple[str, ...]) -> Path | None:
+    """Check an output file name (suffix, existing folder) before a long run starts."""
     if value is None:
         return None
     path = Path(value)
-    if path.suffix.lower() != ".mp4":
-        raise ValueError(f"--video: expected a .mp4 file name, got {value!r}")
+    if path.suffix.lower() not in suffixes:
+        raise ValueError(f"{flag}: expected a {' or '.join(suffixes)} file name, got {value!r}")
     if path.parent != Path() and not path.parent.is_dir():
-        raise ValueError(f"--video: folder {str(path.parent)!r} does not exist")
+        raise ValueError(f"{flag}: folder {str(path.parent)!r} does not exist")
     return path
+
+
+def video_path(value: str | None) -> Path | None:
+    """Check a ``--video`` file name."""
+    return output_path("--video", value, (".mp4",))
 
 
 def start_video(robot: Any, path: Path | None) -> bool:

@@ -141,6 +141,13 @@ def posture_vector(name: str, lower: np.ndarray, upper: np.ndarray) -> np.ndarra
     return np.clip(q, lower, upper)
 
 
+def base_heading(quat: np.ndarray) -> np.ndarray:
+    """Crawling direction (rad, about the vertical) of root-link quaternions (w, x, y, z),
+    shape (4,) or (T, 4): the iCub's root link has its x axis pointing backwards."""
+    w, x, y, z = np.asarray(quat, float).T
+    return np.arctan2(-(2.0 * (x * y + w * z)), -(1.0 - 2.0 * (y * y + z * z)))
+
+
 def indices(names: tuple[str, ...] | list[str]) -> np.ndarray:
     """Positions of joint names in :data:`JOINT_NAMES`."""
     unknown = [n for n in names if n not in JOINT_NAMES]
