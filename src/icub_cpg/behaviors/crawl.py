@@ -47,6 +47,8 @@ SIGN[[8, 12]] = -1.0  # hip pitch = -x: swing (x decreasing) moves the knee forw
 _OTHER_PAIR = {0: (1, 2), 1: (0, 3), 2: (0, 3), 3: (1, 2)}  # limbs of the other diagonal pair
 
 
+TURN_START_S = 3.0  # a commanded turn starts this long after crawling starts ...
+TURN_RAMP_S = 2.0  # ... and grows to its full value over this time
 SELF_CHECK_S = 0.3  # the pads are checked for load during the first 0.3 s of a crawl
 HEADING_TURN_LIMIT = 0.1  # largest turn input the heading hold uses (rad)
 
@@ -177,7 +179,7 @@ class Crawler:
         self.faulty_at_start: list[str] = []
         self._heading0 = heading(reading.base_quat) if reading.base_quat is not None else None
         self._ramp = 0.0 if self.params.ramp_s > 0 else 1.0
-        self._apply(self.params)
+        self._apply(self.params, 0.0)  # a commanded turn is eased in by _steer
         # start in trot on a small orbit (10 % of the amplitude, so the output barely moves):
         # left arm / right leg entering swing, the other diagonal pair entering stance
         amp = np.sqrt(np.maximum(mp.get("mu")[list(PITCH)], 0.0))
@@ -272,15 +274,17 @@ class Crawler:
         p = self.params
         t = reading.time - (self._t0 or 0.0)
         ramp = min(1.0, t / p.ramp_s) if p.ramp_s > 0 else 1.0
-        turn = p.turn
-        if turn == 0.0 and p.heading_gain > 0 and self._heading0 is not None:
+        # a commanded turn is eased in once the gait runs (TURN_START_S, over TURN_RAMP_S)
+        ease = min(1.0, max(0.0, (t - TURN_START_S) / TURN_RAMP_S))
+        turn = round(p.turn * ease, 2)
+        if p.turn == 0.0 and p.heading_gain > 0 and self._heading0 is not None:
             err = heading(reading.base_quat) - self._heading0
             err = (err + math.pi) % (2 * math.pi) - math.pi
             turn = float(np.clip(-p.heading_gain * err, -HEADING_TURN_LIMIT, HEADING_TURN_LIMIT))
             turn = round(turn, 2)  # re-send only on a 0.01 rad change
         if ramp != self._ramp:
             self._ramp = ramp
-            self._apply(p, turn)
+            self._apply(p, self._turn_now)
         elif turn != self._turn_now:  # steering only: move the torso roll goal, no restart
             self._turn_now = turn
             goal = self._goal.copy()
