@@ -97,7 +97,6 @@ __all__ = [
     "cache_dir",
     "model_key",
     "robot_spec",
-    "set_posture",
     "urdf_path",
 ]
 
@@ -515,13 +514,6 @@ def build_model(name: str = "iCubGazeboV2_5", *, use_cache: bool = True) -> mujo
 
 
 # ----------------------------------------------------------------------------- helpers
-def set_posture(model: mujoco.MjModel, data: mujoco.MjData, posture: dict[str, float]) -> None:
-    """Write joint angles (rad) into ``data.qpos`` and matching position targets into ctrl."""
-    for name, val in posture.items():
-        data.qpos[model.jnt_qposadr[model.joint(name).id]] = val
-        data.ctrl[model.actuator(name).id] = val
-
-
 class TouchReader:
     """Each limb's touch in newtons: the normal force between its distal segment (hand or
     shin, pad included) and anything that is not the robot (floor, slope, obstacles)."""

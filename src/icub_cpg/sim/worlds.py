@@ -98,7 +98,6 @@ __all__ = [
     "move_drum",
     "reach_ik",
     "reach_samples",
-    "stick_tips",
 ]
 
 WORLD_VERSION = "1"
@@ -716,11 +715,6 @@ class HitDetector:
 # ----------------------------------------------------------------------------- reachability
 ARM_JOINTS = ("shoulder_pitch", "shoulder_roll", "shoulder_yaw", "elbow",
               "wrist_prosup", "wrist_pitch", "wrist_yaw")  # fmt: skip
-
-
-def stick_tips(model: mujoco.MjModel, data: mujoco.MjData) -> dict[str, np.ndarray]:
-    """World positions of the stick tips (after kinematics)."""
-    return {s: data.site_xpos[model.site(f"stick_tip_{s}").id].copy() for s in ("left", "right")}
 
 
 def reach_samples(
