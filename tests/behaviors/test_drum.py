@@ -2,15 +2,19 @@
 
 from __future__ import annotations
 
+from argparse import Namespace
+from pathlib import Path
+from types import SimpleNamespace
+
 import numpy as np
 import pytest
 
 from icub_cpg.behaviors.drum import DrumBehavior, evaluate
 from icub_cpg.behaviors.loop import run
-from icub_cpg.behaviors.score import parse_score
+from icub_cpg.behaviors.score import load_score, parse_score
 from icub_cpg.robot.safety import SafeRobot
 from icub_cpg.sim.robot import SimRobot
-from icub_cpg.sim.worlds import DrumStand
+from icub_cpg.sim.worlds import DrumStand, HitDetector, build_world
 
 SCORE = """
 tempo: 1.5
@@ -107,3 +111,115 @@ def test_evaluation_counts_hits_and_edges_consistently() -> None:
     assert res["timing_error_ms"]["max"] == pytest.approx(30.0)
     res = evaluate(beats, [("snare", 1.004)], end=3.0)
     assert res["missed"] == 1 and res["hit_rate"] == pytest.approx(0.5)
+
+
+# ---------------------------------------------------------------------- issue-5 gaps
+ROOT = Path(__file__).resolve().parents[2]
+ARM_BODIES = ("shoulder", "upper_arm", "elbow", "forearm", "wrist", "hand")
+
+
+def _play(score, duration: float, hook=None, vision: bool = False):
+    robot = SimRobot(DrumStand(), seed=0)
+    if hook is not None:
+        robot.add_step_hook(lambda d: hook(robot, d))
+    b = DrumBehavior(score, vision=vision)
+    run(SafeRobot(robot), b, duration)
+    return robot, b, evaluate(b.scheduled, robot.hit_log, duration)
+
+
+def test_detector_hears_one_hit_per_contact() -> None:
+    """A stick held on the head, its force wobbling about the threshold, is one hit; a stick
+    that leaves the head and strikes again is two."""
+    model = build_world(DrumStand())
+    det = HitDetector(model, threshold=1.0)
+    adr = model.sensor_adr[model.sensor("drum_snare").id]
+    data = SimpleNamespace(sensordata=np.zeros(model.nsensordata), time=0.0)
+    held = [0.0, 9.0, 4.0, 1.1, 0.9, 1.13, 0.75, 1.2, 2.4, 1.0]  # one stroke, then held
+    again = [0.3, 0.0, 0.0, 8.0, 3.0, 0.0]  # lifted off, struck again
+    for k, f in enumerate(held + again):
+        data.time = 0.002 * k
+        data.sensordata[adr] = f
+        det.update(data)
+    assert [(n, round(t, 3)) for n, t, _ in det.hits] == [("snare", 0.002), ("snare", 0.026)]
+    # dual-zone pads: a strike on the head loads both sensors, one on the rim only the pad's
+    rim, head = HitDetector(model, threshold=1.0, zone="rim"), HitDetector(model, threshold=1.0)
+    pad = model.sensor_adr[model.sensor("pad_snare").id]
+    for k, (fh, fp) in enumerate([(0, 0), (8, 8), (2, 2), (0, 0), (0, 6), (0, 3), (0, 0)]):
+        data.time = 0.002 * k
+        data.sensordata[adr], data.sensordata[pad] = fh, fp
+        rim.update(data)
+        head.update(data)
+    assert [round(t, 3) for _, t, _ in head.hits] == [0.002]
+    assert [round(t, 3) for _, t, _ in rim.hits] == [0.008]
+
+
+def test_slow_tempo_no_extra_hits_after_the_freeze() -> None:
+    """At 1 beat/s the Eq 1-2 freeze holds a stick on the head for ~0.4 s (the force then
+    wobbles about 1 N); it used to count as 30 % extra hits."""
+    slow = parse_score(SCORE.replace("tempo: 1.5", "tempo: 1.0"))
+    _, b, res = _play(slow, 14.0)
+    assert res["scheduled"] >= 24
+    assert res["hit_rate"] >= 0.98
+    assert res["extra"] <= 0.02 * res["scheduled"]
+    assert res["timing_error_ms"]["median"] <= 20.0
+    # the stick did stay on the head after hits (so the case is exercised): some freezes last
+    # more than 0.3 s
+    fr = np.asarray(b.log.frozen)[:, b.part_idx["right_arm"]].all(axis=1)
+    starts, ends = np.flatnonzero(fr[1:] & ~fr[:-1]), np.flatnonzero(~fr[1:] & fr[:-1])
+    spans = [(e - s) * 0.01 for s in starts for e in ends[ends > s][:1]]
+    assert max(spans) > 0.3
+
+
+def test_issue_score_both_arms_share_the_tom_without_collisions() -> None:
+    """The issue's example score: right stick on snare and tom, left stick on the tom half a
+    beat earlier.  No arm touches the body or the other arm; the tips stay apart."""
+    score = load_score(ROOT / "examples" / "scores" / "issue.yaml")
+    assert score.beat("right_arm", 2) == "tom" and score.beat("left_arm", 1) == "tom"
+    seen = {"touch": [], "gap": np.inf}
+
+    def hook(robot, d) -> None:
+        m = robot.model
+        if d.time < 2.0:  # after the lead-in
+            return
+        for c in d.contact[: d.ncon]:
+            b1, b2 = (m.body(m.geom_bodyid[g]).name for g in (c.geom1, c.geom2))
+            arm = [b for b in (b1, b2) if b[:2] in ("l_", "r_") and any(a in b for a in ARM_BODIES)]
+            body = any(k in b1 + b2 for k in ("chest", "torso", "root"))
+            if (arm and body) or (len(arm) == 2 and b1[0] != b2[0]):  # the trunk, the other arm
+                seen["touch"].append((round(d.time, 3), b1, b2))
+        tl = d.site_xpos[m.site("stick_tip_left").id]
+        tr = d.site_xpos[m.site("stick_tip_right").id]
+        seen["gap"] = min(seen["gap"], float(np.linalg.norm(tl - tr)))
+
+    _, _, res = _play(score, 12.0, hook)
+    assert seen["touch"] == []
+    assert seen["gap"] > 0.02  # the tips (1 cm radius) never meet
+    tom = {h["part"] for h in res["hits"] if h["drum"] == "tom" and h["scheduled_s"] is not None}
+    assert tom == {"left_arm", "right_arm"}
+    assert res["scheduled"] >= 30
+    assert res["hit_rate"] >= 0.98
+    assert res["extra"] <= 0.02 * res["scheduled"]
+    assert res["timing_error_ms"]["median"] <= 20.0
+
+
+@pytest.mark.parametrize("vision", [True, False])
+def test_moving_tom_followed_by_vision_missed_without(vision: bool) -> None:
+    """``--moving-drums`` slides the tom 5 cm towards the snare: with vision the left stick
+    follows it; without, it strikes the old spot, on the tom's rim, not its head."""
+    from icub_cpg.cli.drum import MOVE_BY, MOVE_DRUM, cmd_drum
+
+    assert MOVE_DRUM == "tom" and MOVE_BY[2] == 0.0 and np.hypot(*MOVE_BY[:2]) == 0.05
+    args = Namespace(score=str(ROOT / "examples" / "scores" / "basic.yaml"), duration=15.0,
+                     moving_drums=True, no_vision=not vision, no_feedback=False, video=None,
+                     plot=None, seed=0)  # fmt: skip
+    res = cmd_drum(args)
+    moved = res["moved_drum"]
+    after = [h for h in res["hits"] if h["drum"] == "tom" and (h["time_s"] > moved["to_s"])]
+    rims = [h for h in res["rim_hits"] if h["drum"] == "tom" and h["time_s"] > moved["to_s"]]
+    if vision:
+        assert res["hit_rate"] >= 0.95
+        assert len(after) >= 4 and rims == []  # back on the head after the slide
+    else:
+        assert res["hit_rate"] < 0.95
+        assert after == [] and len(rims) >= 4  # the tom strokes after the slide hit its rim
+    assert res["extra"] <= 0.02 * res["scheduled"]

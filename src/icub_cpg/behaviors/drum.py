@@ -10,10 +10,12 @@ Strokes: for a limb and a drum, IK (``robot.kinematics.solve``, mink in the simu
 ``q_top`` (stick tip / sole ``TOP`` above the head) and ``q_bot`` (``DEPTH`` below it, so a
 stroke really strikes); the goal is their middle and the oscillation's amplitude per DoF is
 half their difference (a DoF moving the other way runs half a cycle shifted), so one cycle of
-the oscillator is one stroke through the head, lowest point at the limb's clock phase.  The
-phase at which the tip meets the head (found by forward kinematics along the stroke) and the
-servo lag (learned from heard hits, ``timing_gain``) are subtracted so that the contact, not the
-lowest point, lands on the beat.
+the oscillator is one stroke through the head, lowest point at the limb's clock phase.  A stick
+aims at a spot ``SPOT`` radii off the head's centre on its own side, so that both sticks can
+share a drum; for a drum across the body's midline the IK is seeded with the elbow out
+(``ELBOW_OUT``).  The phase at which the tip meets the head (found by forward kinematics along
+the stroke) and the servo lag (learned from heard hits per kind of stroke, ``timing_gain``) are
+subtracted so that the contact, not the lowest point, lands on the beat.
 
 Manager: the clock's unwrapped phase counts beats.  ``SEND_LEAD`` beats before a part's beat it
 sends that part's parameters for the beat (goal of the drum, amplitude on, or off for a rest;
@@ -76,6 +78,19 @@ VISION_PERIOD = 2.0
 RESTART = 0.1
 REFRACTORY = 0.4
 """Beats after a limb's hit during which further hits of that limb do not freeze it again."""
+SPOT = 0.4
+"""Each stick strikes a drum this fraction of its radius off the centre, towards the stick's own
+side (root y), as a drummer's two sticks do: two sticks on one drum (the right arm on the tom
+while the left one waits over it or plays it half a beat apart) stay 2 * SPOT * radius (6 cm)
+apart instead of meeting over the centre."""
+ELBOW_OUT = 0.6
+"""For a drum on the other side of the body's midline the arm's IK is seeded with the shoulder
+abducted by this much (rad) more than the start posture.  With 4 joints placing a 3-D tip the
+arm keeps one redundant DoF (the elbow's swivel); seeded with the start posture, mink's posture
+task picks the elbow-in solution, and the right elbow then ran into the chest (200-600 N) when
+the right stick reached over to the tom.  Seeded 0.6 rad out, the elbow's collision box stays
+1.1 cm off the chest's over the whole stroke in the kinematics (0.4 rad: 0.6 cm, and the
+elbow still touched the chest while playing; 0: 0.8 cm inside it)."""
 TIMING_WINDOW = 0.08
 """Only hits this close (s) to their beat correct the learned lag."""
 SERVO_LAG = 0.03
@@ -109,6 +124,7 @@ class Scheduled:
     tempo: float
     time: float | None = None
     hit: float | None = None
+    stroke: tuple[str, str, str] | None = None  # (part, previous beat, drum): its learned lag
 
 
 @dataclass
@@ -180,6 +196,9 @@ class DrumBehavior:
         self.seen: set[str] = set()
         self.strokes: dict[tuple[str, str], Stroke] = {}
         self.lag = dict.fromkeys(LIMBS, SERVO_LAG)
+        self.stroke_lag: dict[tuple[str, str, str], float] = {}
+        self._lag_n: dict[tuple[str, str, str], int] = {}
+        self._prev_beat = dict.fromkeys(LIMBS, REST)
         self._last_freeze = dict.fromkeys(LIMBS, -math.inf)
         self._setup_head()
         self._setup_vision()
@@ -285,12 +304,18 @@ class DrumBehavior:
         return s
 
     def _plan(self, part: str, drum: str, pos: np.ndarray, old: Stroke | None) -> Stroke:
+        target = pos
         frame = FRAMES[part]
         joints = PART_DOFS[part]
         pedal = self.kit[drum].kind == "pedal"
         top, depth = (PEDAL_TOP, PEDAL_DEPTH) if pedal else (ARM_TOP, ARM_DEPTH)
         ji = self.idx[self.part_idx[part]]
         seed = self.q_start.copy()
+        if not pedal:
+            side = math.copysign(1.0, self.kin.point(self.q_start, frame)[1])
+            pos = pos + np.array([0.0, side * SPOT * self.kit[drum].radius, 0.0])
+            if old is None and target[1] * side < 0.0:  # across the midline: elbow out
+                seed[ji[1]] += ELBOW_OUT
         if old is not None:
             seed[ji] = old.goal - old.delta
         up = np.array([0.0, 0.0, 1.0])
@@ -327,7 +352,7 @@ class DrumBehavior:
             v = th[i - 1] + (th[i] - th[i - 1]) * z[i - 1] / (z[i - 1] - z[i])
         else:
             v = -math.pi / 2
-        return Stroke(goal, delta, -v / (2 * math.pi), pos.copy(), e)
+        return Stroke(goal, delta, -v / (2 * math.pi), target.copy(), e)
 
     # ------------------------------------------------------------------ score handling
     def set_score(self, score: Score) -> float:
@@ -406,10 +431,13 @@ class DrumBehavior:
             self.mu[ii] = -amp2
             self.a[ii] = A_NORM / amp2
             self._push()
+            self._prev_beat[p] = REST
             return
         s = self._stroke(p, what)
-        self.scheduled.append(Scheduled(p, what, c_beat, seg.score.tempo))
-        lag = s.contact + self.lag[p] * seg.score.tempo
+        key = (p, self._prev_beat[p], what)
+        self._prev_beat[p] = what
+        self.scheduled.append(Scheduled(p, what, c_beat, seg.score.tempo, stroke=key))
+        lag = s.contact + self.stroke_lag.get(key, self.lag[p]) * seg.score.tempo
         base = seg.score.phase_of(p) + lag
         if np.all(self.mu[ii] <= 0):
             # from rest: wait at the top of this stroke; the rhythm starts there, at the top of
@@ -469,8 +497,7 @@ class DrumBehavior:
                     best.tempo)  # fmt: skip
                 err = t - sched
                 if part in self.lag and self.timing_gain > 0 and abs(err) < TIMING_WINDOW:
-                    self.lag[part] = float(np.clip(self.lag[part] - self.timing_gain * err,
-                                                   -0.1, 0.2))  # fmt: skip
+                    self._learn(part, best.stroke, err)
             if self.log is not None:
                 self.log.heard.append((drum, t, part))
             if (
@@ -482,6 +509,20 @@ class DrumBehavior:
                 mask = np.zeros(len(self.dofs), dtype=bool)
                 mask[self.part_idx[part]] = True
                 self.mp.freeze(mask)
+
+    def _learn(self, part: str, key: tuple[str, str, str] | None, err: float) -> None:
+        """Correct the learned lag of a stroke by a heard timing error ``err`` (s, late > 0).
+
+        Each kind of stroke (part, previous beat, drum) has its own lag: the right arm's tom
+        after a rest and its snare after the tom came 35 ms early and 40 ms late with one lag
+        per limb.  A stroke's first hits set its lag to their mean (gain 1/n), later ones
+        move it by ``timing_gain``; a stroke not yet heard uses its limb's lag."""
+        if key is not None:
+            n = self._lag_n.get(key, 0) + 1
+            self._lag_n[key] = n
+            lag = self.stroke_lag.get(key, self.lag[part]) - max(self.timing_gain, 1.0 / n) * err
+            self.stroke_lag[key] = float(np.clip(lag, -0.1, 0.2))
+        self.lag[part] = float(np.clip(self.lag[part] - self.timing_gain * err, -0.1, 0.2))
 
     def _look(self, reading: Reading) -> None:
         from icub_cpg.perception.markers import camera_pose, locate_stereo

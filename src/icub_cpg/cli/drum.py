@@ -7,10 +7,19 @@ import sys
 import time
 from typing import Any
 
-MOVE_DRUM = "snare"
-MOVE_BY = (0.0, 0.0, -0.05)
-"""``--moving-drums``: the snare slides 5 cm down its stand (a horizontal 5 cm slide cannot make
-a stick miss a 16 cm head; see docs/drumming.md), over ``MOVE_TIME`` s from 40 % of the run."""
+MOVE_DRUM = "tom"
+MOVE_BY = (0.0, -0.05, 0.0)
+"""``--moving-drums``: the tom slides 5 cm sideways on the floor, towards the snare (world -y;
+0.5 cm of floor is left between their shells), over ``MOVE_TIME`` s from 40 % of the run.
+
+A stick aims at a spot ``SPOT`` (0.4) radii off a drum's centre on its own side
+(``behaviors.drum``): the left stick 3 cm left of the 7.5 cm tom's centre.  Slid 5 cm towards
+the snare, the tom puts that old spot 8 cm from its new centre, past its 6 cm head (inside the
+1.5 cm rim, ``worlds.RIM_WIDTH``) and past the shell's edge: a stick aimed at the old spot
+strikes the rim.  (A 5 cm slide straight ahead or back leaves the old spot 5.8 cm from the
+centre, still on the head, and one away from the snare 2 cm; a spot on the centre would stay on
+the head whichever way a drum slid 5 cm.  The snare cannot slide straight towards the tom:
+the shells would overlap.)"""
 MOVE_TIME = 3.0
 
 
@@ -21,7 +30,7 @@ def cmd_drum(args: argparse.Namespace) -> dict[str, Any]:
     from icub_cpg.cli.sim_commands import output_path, start_video, video_path
     from icub_cpg.robot.safety import SafeRobot
     from icub_cpg.sim.robot import SimRobot
-    from icub_cpg.sim.worlds import DrumStand
+    from icub_cpg.sim.worlds import DrumStand, HitDetector
 
     score = load_score(args.score)
     if not 0 < args.duration <= 600:
@@ -30,6 +39,8 @@ def cmd_drum(args: argparse.Namespace) -> dict[str, Any]:
     plot = output_path("--plot", args.plot, (".png", ".pdf", ".svg"))
     robot = SimRobot(DrumStand(), seed=args.seed)
     recording = start_video(robot, video)
+    rims = HitDetector(robot.model, threshold=robot.HIT_THRESHOLD, zone="rim")
+    robot.add_step_hook(rims.update)
     behavior = DrumBehavior(
         score, feedback=not args.no_feedback, vision=not args.no_vision, score_file=args.score
     )
@@ -51,6 +62,10 @@ def cmd_drum(args: argparse.Namespace) -> dict[str, Any]:
     result["realtime_factor"] = args.duration / wall
     result["max_target_step_rad"] = behavior.max_step
     result["vision_frames"] = behavior.vision_frames
+    result["rim_hits"] = [{"drum": d, "time_s": t} for d, t, _f in rims.hits if t <= args.duration]
+    if args.moving_drums:
+        result["moved_drum"] = {"drum": MOVE_DRUM, "by_m": list(MOVE_BY), "from_s": t_move,
+                                "to_s": t_move + MOVE_TIME}  # fmt: skip
     if plot is not None:
         from icub_cpg.analysis.drum_plots import fig5
 
@@ -64,7 +79,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("drum", help="play a drum score on the drum stand (seed: Drumming)")
     p.add_argument("--score", required=True, help="score file (YAML; watched while playing)")
     p.add_argument("--duration", type=float, default=30.0, help="seconds to play (default 30)")
-    p.add_argument("--moving-drums", action="store_true", help="slide the snare 5 cm mid-run")
+    p.add_argument("--moving-drums", action="store_true", help="slide the tom 5 cm mid-run")
     p.add_argument("--no-feedback", action="store_true", help="no contact feedback (Eqs 1-2)")
     p.add_argument("--no-vision", action="store_true", help="nominal drum positions, no eyes")
     p.add_argument("--video", help="write an MP4 of the run")

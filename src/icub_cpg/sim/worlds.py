@@ -57,8 +57,11 @@ world)`` an ``MjData`` with the robot placed.
   y -0.44..0.80 for the left stick, mirrored for the right); ``reach_ik`` refines the best
   sample by damped least squares with joint clipping.  ``tests/sim/test_worlds.py`` drives
   each arm by IK to 1 cm below the snare/tom head centre and checks that only that drum's
-  sensor reads > 0 N.  The head sites are 6 cm thick (3 cm above and below the head), so rim
-  hits count too.
+  sensor reads > 0 N.  The head sites are 6 cm thick (3 cm above and below the head).  Pads
+  are dual-zone, like an electronic drum's: the head sensor ``drum_<name>`` covers the head
+  inside the rim (radius ``radius - RIM_WIDTH``), a second sensor ``pad_<name>`` the whole pad
+  and 1 cm beyond; their difference is the force on the rim.  A stick landing on the rim is a
+  rim sound, not a hit of the drum (``HitDetector(zone="rim")`` counts them).
 
 The models are cached in ``model.cache_dir()`` as MJB, keyed by the robot model key, this file
 and ``repr(world)``; a warm ``build_world`` is a single MJB load.
@@ -275,6 +278,9 @@ SHELL_RGBA = (0.55, 0.1, 0.1, 1.0)
 # drum heads as damped pads (an electronic drum's rubber/mesh): MuJoCo's default (0.02, 1) let a
 # stick bounce off and strike again ~70 ms later in a third of the strokes
 HEAD_SOLREF = (0.02, 4.0)
+RIM_WIDTH = 0.015
+"""The outer 1.5 cm of a drum (m) is its rim, the hoop of an electronic drum's dual-zone pad: a
+stick landing there sounds the rim, not the head, and is not a hit of the drum."""
 WRIST_KP = 100.0  # wrist position gain on the drum stand [N m/rad] (floor model: 20)
 WRIST_KV = 2.0  # wrist damping gain on the drum stand [N m s/rad] (floor model: 0.5)
 
@@ -441,7 +447,15 @@ def _add_drumstand(spec: mujoco.MjSpec, world: DrumStand) -> None:
             )  # fmt: skip
             body.add_site(
                 name=f"{dr.name}_head", type=mujoco.mjtGeom.mjGEOM_CYLINDER,
-                size=[dr.radius + 0.01, 0.03, 0], rgba=[1, 1, 1, 0.2],
+                size=[dr.radius - RIM_WIDTH, 0.03, 0], rgba=[1, 1, 1, 0.2],
+            )  # fmt: skip
+            body.add_site(
+                name=f"{dr.name}_pad", type=mujoco.mjtGeom.mjGEOM_CYLINDER,
+                size=[dr.radius + 0.01, 0.03, 0], rgba=[1, 1, 1, 0.1],
+            )  # fmt: skip
+            spec.add_sensor(
+                name=f"pad_{dr.name}", type=mujoco.mjtSensor.mjSENS_TOUCH,
+                objtype=mujoco.mjtObj.mjOBJ_SITE, objname=f"{dr.name}_pad",
             )  # fmt: skip
         else:
             foot = "l_foot" if dr.foot == "left" else "r_foot"
@@ -692,22 +706,54 @@ def marker_size(drum: Drum) -> float:
 
 
 class HitDetector:
-    """Detect hits: a drum's force crossing ``threshold`` [N] upwards (onset), with its time."""
+    """Detect hits: a drum's contact force crossing ``threshold`` [N] upwards, with its time, once
+    per contact.
 
-    def __init__(self, model: mujoco.MjModel, threshold: float = 1.0):
+    After a hit a drum is re-armed only when its force has dropped to ``REARM * threshold``,
+    i.e. when the stick (or foot) has left it: one contact is one sound event, as on an
+    electronic drum, whose trigger answers a strike, not a stick left lying on the head.  A stick
+    that bounces off and strikes again is a second hit (``SimRobot.HIT_MASK`` then merges
+    onsets within 30 ms, the module's retrigger mask).  (A bare level crossing counted a stick
+    held on the head after a stroke by the Eq 1-2 freeze, its force wobbling between 0.75 and
+    1.13 N, as new hits 0.16-0.29 s after the stroke: 19 extra hits in 30 s at 1 beat/s; a
+    "rise by ``threshold``" rule still counted a held stick whose press crept from 1.0 to 2.4 N
+    when the other arm leaned on the tom's rim.)
+
+    ``zone="head"`` (the default) watches each drum's head and each pedal's top (the hits the
+    robot hears); ``zone="rim"`` each drum's rim (pad minus head force), to count rim strikes.
+    """
+
+    REARM = 0.1
+    """Fraction of ``threshold`` below which a drum counts as left (re-armed)."""
+
+    def __init__(self, model: mujoco.MjModel, threshold: float = 1.0, zone: str = "head"):
         self.threshold = _finite("threshold", threshold, 0.0)
+        if zone not in ("head", "rim"):
+            raise ValueError(f"zone must be 'head' or 'rim', got {zone!r}")
+        self.zone = zone
         self.names = _drum_names(model)
-        self._adr = np.array([model.sensor_adr[model.sensor(f"drum_{n}").id] for n in self.names])
-        self._above = np.zeros(len(self.names), dtype=bool)
+        if zone == "rim":
+            self.names = [n for n in self.names if mujoco.mj_name2id(
+                model, mujoco.mjtObj.mjOBJ_SENSOR, f"pad_{n}") >= 0]  # fmt: skip
+        self._adr = np.array([model.sensor_adr[model.sensor(f"drum_{n}").id] for n in self.names],
+                             dtype=int)  # fmt: skip
+        self._pad = np.array([model.sensor_adr[model.sensor(f"pad_{n}").id] for n in self.names
+                              ] if zone == "rim" else [], dtype=int)  # fmt: skip
+        self._armed = np.ones(len(self.names), dtype=bool)
         self.hits: list[tuple[str, float, float]] = []
 
     def update(self, data: mujoco.MjData) -> list[tuple[str, float, float]]:
         """Call after each step; returns the new hits as (name, time, force)."""
         f = data.sensordata[self._adr]
-        above = f > self.threshold
-        new = [(self.names[i], float(data.time), float(f[i]))
-               for i in np.flatnonzero(above & ~self._above)]  # fmt: skip
-        self._above = above
+        if self.zone == "rim":
+            f = data.sensordata[self._pad] - f  # below 0 only by round-off: "left" either way
+        armed = self._armed
+        armed |= f <= self.REARM * self.threshold
+        onset = armed & (f > self.threshold)
+        if not onset.any():
+            return []
+        armed &= ~onset
+        new = [(self.names[i], float(data.time), float(f[i])) for i in np.flatnonzero(onset)]
         self.hits.extend(new)
         return new
 
