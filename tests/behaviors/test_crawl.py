@@ -12,6 +12,7 @@ from hypothesis import strategies as st
 from icub_cpg.behaviors.crawl import CrawlParams, heading
 from icub_cpg.cli.crawl import crawl_once, summary
 from icub_cpg.cli.main import main
+from icub_cpg.sim.worlds import Slope
 
 
 @pytest.fixture(scope="module")
@@ -26,14 +27,17 @@ def test_default_crawl_moves_forward_without_falling(default_run: dict) -> None:
     assert default_run["distance_m"] > 0.5
     for limb, duty in default_run["duty_factor"].items():
         assert duty >= 0.5, limb  # walking trot: stance at least half the cycle
-    assert default_run["cycle_s"] == pytest.approx(0.79 + 0.54, rel=0.15)
+    d = CrawlParams()
+    assert default_run["cycle_s"] == pytest.approx(d.stance_s + d.swing_s, rel=0.15)
 
 
-def test_open_loop_falls_where_feedback_stays_up() -> None:
-    closed, _ = crawl_once(CrawlParams(feedback=True), 15.0, seed=0)
-    opened, _ = crawl_once(CrawlParams(feedback=False), 15.0, seed=0)
+def test_feedback_climbs_the_slope_the_open_loop_slides_down() -> None:
+    # 8 deg uphill, 20 s: with touch feedback the robot climbs; open loop it slips back
+    closed, _ = crawl_once(CrawlParams(feedback=True), 20.0, world=Slope(8.0), seed=0)
+    opened, _ = crawl_once(CrawlParams(feedback=False), 20.0, world=Slope(8.0), seed=0)
     assert closed.fell_at_s is None
-    assert opened.fell_at_s is not None and opened.fell_at_s < 15.0
+    assert summary(closed)["distance_m"] > 0.4
+    assert summary(opened)["distance_m"] < 0.0
 
 
 def test_touch_fault_on_the_left_arm_is_survived() -> None:

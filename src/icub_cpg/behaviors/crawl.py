@@ -50,7 +50,6 @@ _OTHER_PAIR = {0: (1, 2), 1: (0, 3), 2: (0, 3), 3: (1, 2)}  # limbs of the other
 TURN_START_S = 3.0  # a commanded turn starts this long after crawling starts ...
 TURN_RAMP_S = 2.0  # ... and grows to its full value over this time
 SELF_CHECK_S = 0.3  # the pads are checked for load during the first 0.3 s of a crawl
-HEADING_TURN_LIMIT = 0.1  # largest turn input the heading hold uses (rad)
 
 
 def heading(quat: np.ndarray) -> float:
@@ -68,37 +67,49 @@ def _check(name: str, value: float, lo: float, hi: float) -> float:
 class CrawlParams:
     """High-level inputs of the crawler (SI units, radians)."""
 
-    stance_s: float = 0.79
+    stance_s: float = 0.904
     """Stance duration (s); with the step amplitude it sets the speed."""
-    swing_s: float = 0.54
+    swing_s: float = 0.385
     """Swing duration (s); infants keep it nearly constant across speeds."""
-    step_amplitude: float = 0.29
+    step_amplitude: float = 0.376
     """Hip pitch amplitude (rad): the step length."""
     turn: float = 0.0
     """Turning input (rad), positive turns left: torso roll and left/right amplitude ratio."""
     feedback: bool = True
     """Close the loop on touch (Eq 16)."""
-    lift_elbow: float = 0.75
+    lift_elbow: float = 0.888
     """Extra elbow flexion at mid-swing (rad), through Eq 15."""
-    lift_shoulder_roll: float = 0.17
+    lift_shoulder_roll: float = 0.222
     """Extra shoulder roll at mid-swing (rad), through Eq 15."""
-    lift_hip_roll: float = -0.3
+    lift_hip_roll: float = -0.035
     """Hip roll at mid-swing (rad), through Eq 15.  Negative (adduction): with the knee on the
-    ground and loaded, adducting the hip is what unloads and lifts it (measured: -0.3 rad
-    lifts the knee 19 mm off the floor; +0.3 rad presses it 7 mm into the pad)."""
-    coupling: float = 0.51
+    ground and loaded, adducting the hip is what unloads and lifts it (measured in the earlier
+    posture, hip pitch 0.8: -0.3 rad lifted the knee 19 mm, +0.3 rad pressed it 7 mm into the
+    pad).  In the current all-fours posture the knee's arc is level (``robot.icub.POSTURES``)
+    and the search kept only a trace of it."""
+    coupling: float = 1.044
     """Gain on Table 1 (Eq 13)."""
-    arm_lead: float = 0.0
+    arm_lead: float = 0.189
     """Phase bias (cycles) on the arm-leg couplings: the arms' oscillators run this far ahead
     of the legs' (0: Table 1 alone)."""
-    turn_ratio_gain: float = 0.0
-    """Relative amplitude change per rad of turn (left smaller for a left turn)."""
-    turn_roll_gain: float = 1.0
-    """Torso roll per rad of turn."""
+    turn_ratio_gain: float = -0.176
+    """Relative step-length change per rad of turn: left/right ratio ``1 - gain * turn``.
+    Negative: measured in this posture, a shorter left step turns the robot *right* (seeds
+    0-1, 30 s, ``turn = +0.3`` with gain +0.65 and no roll: -4 and -27 deg; with -0.65: +29
+    and +29 deg), so a left turn lengthens the left step."""
+    turn_roll_gain: float = -0.737
+    """Torso roll (rad) per rad of turn.  Negative: measured in this posture, a positive
+    torso roll turns the robot right (0.15 rad, seeds 0-1, 30 s: -25 and -23 deg)."""
     ramp_s: float = 0.0
-    """Time (s) over which the step amplitude grows from 0 when crawling starts."""
-    heading_gain: float = 0.2
-    """With ``turn = 0``: turn input per rad of heading error (heading hold); 0 disables."""
+    """Time (s) over which the step amplitude grows from 0 when crawling starts.  Without it
+    a crawl with a 0.8 s stance fell at 2.1 and 2.2 s (seeds 0, 1); with 3 s both ran 20 s.
+    (As the default, 3 s made the 60 s heading, the turns and the touch faults worse.)"""
+    heading_gain: float = 0.524
+    """With ``turn = 0``: turn input per rad of heading error (heading hold); 0 disables.
+    The hold only works with steering gains of the right sign: with the earlier positive
+    gains it pushed the heading away (-63 and -32 deg in 60 s with this gait)."""
+    heading_limit: float = 0.131
+    """Largest turn input (rad) the heading loop may use."""
     heading_restart: bool = False
     """True: each heading correction is a new discrete movement of the torso roll (Eq 3's go
     command restarts, so corrections lag); False: the goal moves without a restart."""
@@ -119,11 +130,12 @@ class CrawlParams:
         _check("lift_hip_roll", self.lift_hip_roll, -0.8, 0.8)
         _check("coupling", self.coupling, 0.0, 3.0)
         _check("arm_lead", self.arm_lead, -0.3, 0.3)
-        _check("turn_ratio_gain", self.turn_ratio_gain, 0.0, 1.9)
-        _check("turn_roll_gain", self.turn_roll_gain, 0.0, 2.0)
+        _check("turn_ratio_gain", self.turn_ratio_gain, -1.9, 1.9)
+        _check("turn_roll_gain", self.turn_roll_gain, -2.0, 2.0)
         _check("max_stop_s", self.max_stop_s, 0.0, 5.0)
         _check("ramp_s", self.ramp_s, 0.0, 30.0)
         _check("heading_gain", self.heading_gain, 0.0, 5.0)
+        _check("heading_limit", self.heading_limit, 0.0, 0.5)
         _check("contact_on_n", self.contact_on_n, 0.1, 500.0)
         _check("contact_off_n", self.contact_off_n, 0.0, self.contact_on_n)
 
@@ -212,7 +224,13 @@ class Crawler:
         """Change the high-level inputs while crawling (speed, turn, ...); smooth by design."""
         self._apply(params)
 
-    def _apply(self, p: CrawlParams, turn: float | None = None) -> None:
+    def _apply(
+        self, p: CrawlParams, turn: float | None = None, restart: bool = True, steer: bool = False
+    ) -> None:
+        """Send the parameters for inputs ``p`` and turn input ``turn`` (default ``p.turn``);
+        ``restart=False`` moves changed goals (the torso roll) without a new Eq 3 go command.
+        ``steer=True``: only the turn changed, so only what it changes is sent (amplitudes,
+        Eq 15 gains, torso roll goal)."""
         assert self.mp is not None
         self.params = p
         turn = p.turn if turn is None else turn
@@ -242,6 +260,9 @@ class Crawler:
         self._goal = goal.copy()  # without steering
         goal[_TORSO_ROLL] += p.turn_roll_gain * turn
         self._amp = np.sqrt(np.maximum(mu[list(PITCH)], 0.0))
+        if steer:
+            self.mp.set(mu=mu, slave_gain=gain, goal=goal, restart=restart)
+            return
         self.mp.set(
             mu=mu,
             omega_swing=math.pi / p.swing_s,
@@ -249,6 +270,7 @@ class Crawler:
             slave_to=slave,
             slave_gain=gain,
             goal=goal,
+            restart=restart,
         )
 
     def with_changes(self, **changes: float | bool) -> CrawlParams:
@@ -270,7 +292,8 @@ class Crawler:
         return self.contact
 
     def _steer(self, reading: Reading) -> None:
-        """Start-up ramp and heading hold: re-send the parameters when they change."""
+        """Start-up ramp and heading hold: re-send the parameters when they change (every
+        tick; steering at 20 Hz instead made the 60 s heading and the left-leg fault worse)."""
         p = self.params
         t = reading.time - (self._t0 or 0.0)
         ramp = min(1.0, t / p.ramp_s) if p.ramp_s > 0 else 1.0
@@ -280,16 +303,13 @@ class Crawler:
         if p.turn == 0.0 and p.heading_gain > 0 and self._heading0 is not None:
             err = heading(reading.base_quat) - self._heading0
             err = (err + math.pi) % (2 * math.pi) - math.pi
-            turn = float(np.clip(-p.heading_gain * err, -HEADING_TURN_LIMIT, HEADING_TURN_LIMIT))
+            turn = float(np.clip(-p.heading_gain * err, -p.heading_limit, p.heading_limit))
             turn = round(turn, 2)  # re-send only on a 0.01 rad change
         if ramp != self._ramp:
             self._ramp = ramp
             self._apply(p, self._turn_now)
-        elif turn != self._turn_now:  # steering only: move the torso roll goal, no restart
-            self._turn_now = turn
-            goal = self._goal.copy()
-            goal[_TORSO_ROLL] += p.turn_roll_gain * turn
-            self.mp.set(goal=goal, restart=self.params.heading_restart)
+        elif turn != self._turn_now:  # steering: torso roll goal (no restart) and amplitudes
+            self._apply(p, turn, restart=p.heading_restart, steer=True)
 
     def update(self, reading: Reading) -> np.ndarray:
         mp = self.mp

@@ -14,7 +14,7 @@ import numpy as np
 
 FELL_BAND_M = (0.2, 0.6)
 """Root-link height band (m above the floor) of a robot still on all fours while crawling
-(it rests at 0.38 m); leaving it, the torso or head touching the floor, or the trunk turning
+(it rests at 0.40 m); leaving it, the torso or head touching the floor, or the trunk turning
 more than 70 deg from level, counts as a fall."""
 
 
@@ -191,11 +191,17 @@ def write_log(path: Path, rec: CrawlRun, crawler: Any) -> None:
 
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``crawl`` command."""
+    from icub_cpg.behaviors.crawl import CrawlParams
+
+    d = CrawlParams()
     p = sub.add_parser("crawl", help="crawl on all fours with the closed-loop trot (seed Sec. 4)")
     p.add_argument("--duration", type=float, default=20.0, help="simulated seconds (default 20)")
-    p.add_argument("--stance-duration", type=float, help="stance duration in s (default 0.79)")
-    p.add_argument("--swing-duration", type=float, help="swing duration in s (default 0.54)")
-    p.add_argument("--step-amplitude", type=float, help="hip pitch amplitude in rad (default 0.29)")
+    p.add_argument("--stance-duration", type=float,
+                   help=f"stance duration in s (default {d.stance_s:g})")  # fmt: skip
+    p.add_argument("--swing-duration", type=float,
+                   help=f"swing duration in s (default {d.swing_s:g})")  # fmt: skip
+    p.add_argument("--step-amplitude", type=float,
+                   help=f"hip pitch amplitude in rad (default {d.step_amplitude:g})")  # fmt: skip
     p.add_argument("--turn", type=float, help="turning input in rad, positive turns left")
     p.add_argument("--slope", type=float, default=0.0, help="floor slope in degrees (uphill > 0)")
     p.add_argument("--no-feedback", action="store_true", help="open loop: no touch feedback")
@@ -240,14 +246,19 @@ def run_many(
     return out
 
 
-INFANT_STANCES = (0.6, 0.7, 0.79, 0.9, 1.0)
+INFANT_STANCES = (0.8, 0.904, 1.0, 1.1, 1.2)
 """Stance durations (s) of the speed sweep behind the infant-features figure."""
+SWEEP_RAMP_S = 3.0
+"""The sweep's crawls grow their step over 3 s (``CrawlParams.ramp_s``): started at full
+amplitude, the 0.8 s stance fell at ~2 s."""
 
 
 def speed_sweep(seeds: tuple[int, ...] = (0, 1), duration: float = 20.0) -> list[dict[str, Any]]:
     """Crawls at several stance durations with the swing duration held (infant features)."""
     jobs = [
-        ({"stance_s": s}, seed, duration, 0.0, None, 0.0) for s in INFANT_STANCES for seed in seeds
+        ({"stance_s": s, "ramp_s": SWEEP_RAMP_S}, seed, duration, 0.0, None, 0.0)
+        for s in INFANT_STANCES
+        for seed in seeds
     ]
     return run_many(jobs, label="speed sweep")
 

@@ -60,17 +60,22 @@ POSTURES: dict[str, dict[str, float]] = {
     # The 2010 crawling code's all-fours values (shoulder pitch -1.2, elbow 0.42, hip pitch
     # 1.4, torso straight) saturate this model's 40 N m torso pitch and shoulder pitch
     # actuators (40 % and 28 % of the time while crawling) and put 72 % of the weight on the
-    # knees.  A posture search (settled 2 s on the flat floor, hands and knees the only
-    # contacts) chose straighter arms (elbow at its 0.26 rad limit), the hips less flexed
-    # (0.8) and the trunk pitched 0.2 rad: peak torque use 20 %, hand/knee line 0.52 m apart.
+    # knees.  A first search (peak torque use) chose shoulder pitch -1.2, elbow 0.26, hip pitch
+    # 0.8, torso pitch 0.2.  In that posture a knee sank 20 mm as it swung forward and a hand
+    # rose 55 mm (``experiments/limb_arcs.py``: lowest point at -0.25/0/+0.25 rad along the
+    # swing): knees dragged through the end of swing (35-42 % of their load carried in swing)
+    # and landed early, hands landed late, so diagonal limbs touched down ~0.3 cycle apart
+    # and the crawl stayed at 0.06 m/s.  The posture below was searched together with the
+    # crawl parameters (``behaviors.crawl.CrawlParams``: 4 seeds on the flat, touch faults,
+    # slope, push, turns); its knee arc is level (+16/+2/+4 mm) and the hand rises 33 mm.
     "all_fours": {
-        "torso_pitch": 0.2,
-        **{f"{s}_shoulder_pitch": -1.2 for s in "lr"},
-        **{f"{s}_shoulder_roll": 0.35 for s in "lr"},
+        "torso_pitch": 0.245,
+        **{f"{s}_shoulder_pitch": -0.922 for s in "lr"},
+        **{f"{s}_shoulder_roll": 0.505 for s in "lr"},
         **{f"{s}_shoulder_yaw": 0.26 for s in "lr"},
-        **{f"{s}_elbow": 0.262 for s in "lr"},
-        **{f"{s}_hip_pitch": 0.8 for s in "lr"},
-        **{f"{s}_hip_roll": 0.4 for s in "lr"},
+        **{f"{s}_elbow": 0.46 for s in "lr"},
+        **{f"{s}_hip_pitch": 1.124 for s in "lr"},
+        **{f"{s}_hip_roll": 0.417 for s in "lr"},
         **{f"{s}_hip_yaw": 0.0 for s in "lr"},
         **{f"{s}_knee": -2.0 for s in "lr"},
         "neck_pitch": 0.35,  # the original 0.4 is beyond this model's 0.384 rad limit

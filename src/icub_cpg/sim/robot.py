@@ -23,7 +23,7 @@ TORSO_BODIES = ("root_link", "torso_1", "torso_2", "chest")
 
 POSTURE_BANDS: dict[str, tuple[float, float]] = {"all_fours": (0.30, 0.46), "sitting": (0.12, 0.30)}
 """Root-link height bands (m above the floor) of a robot that stays up in each posture: all
-fours settles at 0.380 m, sitting at 0.178 m (measured on the flat floor)."""
+fours settles at 0.403 m, sitting at 0.178 m (measured on the flat floor)."""
 HEAD_BODIES = ("neck_1", "neck_2", "head")
 
 
