@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from icub_cpg.analysis.gait_plots import infant_stats
-from icub_cpg.cli.crawl import INFANT_STANCES, run_many
+from icub_cpg.cli.crawl import INFANT_STANCES, SWEEP_RAMP_S, run_many
 
 OUT = Path(__file__).resolve().parent.parent / "docs" / "results"
 SEEDS10 = tuple(range(10))
@@ -28,6 +28,24 @@ def _rate(rs: list[dict]) -> dict:
     }
 
 
+_PAIRS = {"LA-RL": ("left_arm", "right_leg"), "RA-LL": ("right_arm", "left_leg"),
+          "LA-RA": ("left_arm", "right_arm"), "LL-RL": ("left_leg", "right_leg"),
+          "LA-LL": ("left_arm", "left_leg"), "RA-RL": ("right_arm", "right_leg")}  # fmt: skip
+
+
+def _trot(r: dict) -> dict:
+    """Phase difference (cycles, 0-0.5) of each limb pair, from the touchdown phases."""
+    out = {}
+    for name, (a, b) in _PAIRS.items():
+        pa, pb = r["phase"].get(a), r["phase"].get(b)
+        if pa is None or pb is None or not (math.isfinite(pa) and math.isfinite(pb)):
+            out[name] = None
+            continue
+        d = (pa - pb) % 1.0
+        out[name] = min(d, 1.0 - d)
+    return out
+
+
 def main() -> None:
     jobs, tags = [], []
 
@@ -35,23 +53,21 @@ def main() -> None:
         jobs.append((kw, seed, T, slope, fault, push))
         tags.append(tag)
 
-    for s in (0, 1, 2):
+    for s in (0, 1, 2, 3):
         add("default_60s", {}, s, 60.0)
     for fb in (True, False):
         for s in SEEDS10:
             add(f"slope8_fb{int(fb)}", {"feedback": fb}, s, 20.0, slope=8.0)
             add(f"push3_fb{int(fb)}", {"feedback": fb}, s, 20.0, push=3.0)
     for t in (0.3, -0.3):
-        for s in (0, 1):
+        for s in (0, 1, 2, 3):
             add(f"turn{t:+.1f}", {"turn": t}, s, 30.0)
     for limb in ("left_arm", "right_arm", "left_leg", "right_leg"):
-        add(f"fault_{limb}", {}, 0, 30.0, fault=limb)
+        for s in (0, 1):
+            add(f"fault_{limb}", {}, s, 30.0, fault=limb)
     for st in INFANT_STANCES:
         for s in (0, 1):
-            add(f"speed_{st}", {"stance_s": st}, s, 20.0)
-    for kw in ({"stance_s": 0.6, "step_amplitude": 0.35}, {"arm_lead": 0.2}):
-        for s in (0, 1):
-            add("setting_" + ",".join(f"{k}={v}" for k, v in kw.items()), kw, s, 20.0)
+            add(f"speed_{st}", {"stance_s": st, "ramp_s": SWEEP_RAMP_S}, s, 20.0)
     results = run_many(jobs, label="crawl report")
     by: dict[str, list[dict]] = {}
     for tag, r in zip(tags, results, strict=True):
@@ -59,6 +75,7 @@ def main() -> None:
     report = {"runs": by}
     report["feedback_pays"] = {k: _rate(by[k]) for k in by if k.startswith(("slope8", "push3"))}
     report["infant"] = infant_stats([r for k in by if k.startswith("speed_") for r in by[k]])
+    report["trot"] = {tag: [_trot(r) for r in by[tag]] for tag in ("default_60s",)}
     OUT.mkdir(parents=True, exist_ok=True)
     (OUT / "crawl.json").write_text(json.dumps(report, indent=1, default=str))
 
@@ -90,6 +107,11 @@ def main() -> None:
               "| condition | falls | mean distance m |", "|---|---|---|"]  # fmt: skip
     for k, v in report["feedback_pays"].items():
         lines.append(f"| {k} | {v['falls']}/{v['runs']} | {v['distance_m_mean']:.3f} |")
+    lines += ["", "## Trot timing (defaults, 60 s): phase differences in cycles, touchdowns", "",
+              "| seed | LA-RL | RA-LL | LA-RA | LL-RL | LA-LL | RA-RL |",
+              "|---|---|---|---|---|---|---|"]  # fmt: skip
+    for r, tr in zip(by["default_60s"], report["trot"]["default_60s"], strict=True):
+        lines.append(f"| {r['seed']} | " + " | ".join(fmt(tr[k]) for k in _PAIRS) + " |")
     lines += ["", "## Infant features (speed sweep)", "", json.dumps(report["infant"], indent=1)]
     (OUT / "crawl.md").write_text("\n".join(lines) + "\n")
     print((OUT / "crawl.md").read_text())
