@@ -60,6 +60,19 @@ def scene_option() -> mujoco.MjvOption:
 _OPTION = scene_option()
 
 
+def eye_scene_option() -> mujoco.MjvOption:
+    """What the eye cameras render: the robot's fitted collision primitives stand in for its
+    visual meshes (they still hide what the arms hide from the eyes), everything else as in
+    :func:`scene_option`.  The 39 full meshes made a 320x240 eye image cost ~40 ms."""
+    opt = scene_option()
+    opt.geomgroup[1] = 0
+    opt.geomgroup[3] = 1
+    return opt
+
+
+_EYE_OPTION = eye_scene_option()
+
+
 def make_renderer(model: mujoco.MjModel, width: int, height: int) -> mujoco.Renderer:
     """``mujoco.Renderer`` with shadows and reflections off (offscreen buffer grown if needed)."""
     _ensure_backend()
@@ -166,5 +179,5 @@ def eye_image(model: mujoco.MjModel, data: mujoco.MjData, side: str = "left",
     if r is None or r.model is not model:
         r = make_renderer(model, width, height)
         _EYE_RENDERERS[key] = r
-    r.update_scene(data, f"{side}_eye", scene_option=_OPTION)
+    r.update_scene(data, f"{side}_eye", scene_option=_EYE_OPTION)
     return r.render().copy()
