@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
+from icub_cpg.analysis.gait import phase_apart
 from icub_cpg.analysis.gait_plots import infant_stats
 from icub_cpg.cli.crawl import INFANT_STANCES, SWEEP_RAMP_S, run_many
 
@@ -35,15 +36,7 @@ _PAIRS = {"LA-RL": ("left_arm", "right_leg"), "RA-LL": ("right_arm", "left_leg")
 
 def _trot(r: dict) -> dict:
     """Phase difference (cycles, 0-0.5) of each limb pair, from the touchdown phases."""
-    out = {}
-    for name, (a, b) in _PAIRS.items():
-        pa, pb = r["phase"].get(a), r["phase"].get(b)
-        if pa is None or pb is None or not (math.isfinite(pa) and math.isfinite(pb)):
-            out[name] = None
-            continue
-        d = (pa - pb) % 1.0
-        out[name] = min(d, 1.0 - d)
-    return out
+    return {name: phase_apart(r["phase"], a, b) for name, (a, b) in _PAIRS.items()}
 
 
 def main() -> None:

@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import random
 import sys
 from dataclasses import asdict
@@ -55,6 +54,7 @@ def joint_values(posture: dict[str, float]) -> dict[str, float]:
 def run_job(job: tuple[dict[str, Any], dict[str, float], tuple]) -> dict[str, Any]:
     """One crawl with a posture override (in a worker process)."""
     kw, joints, (seed, duration, fault, slope, push, extra) = job
+    from icub_cpg.analysis.gait import phase_apart
     from icub_cpg.behaviors.crawl import CrawlParams
     from icub_cpg.cli.crawl import crawl_once, summary
     from icub_cpg.robot import icub
@@ -70,18 +70,13 @@ def run_job(job: tuple[dict[str, Any], dict[str, float], tuple]) -> dict[str, An
     except ValueError as exc:  # e.g. no trunk pitch puts hands and knees on the floor
         return {"error": str(exc)}
     s = summary(rec)
-    ph = s["phase"]
-
-    def apart(a: str, b: str) -> float | None:
-        pa, pb = ph.get(a), ph.get(b)
-        if pa is None or pb is None or not (math.isfinite(pa) and math.isfinite(pb)):
-            return None
-        d = (pa - pb) % 1.0
-        return min(d, 1.0 - d)
 
     keys = ("fell", "fell_at_s", "speed_mps", "heading_change_deg", "hands_lead_s")
     out: dict[str, Any] = {k: s[k] for k in keys}
-    out["diagonals"] = [apart("left_arm", "right_leg"), apart("right_arm", "left_leg")]
+    out["diagonals"] = [
+        phase_apart(s["phase"], "left_arm", "right_leg"),
+        phase_apart(s["phase"], "right_arm", "left_leg"),
+    ]
     return out
 
 

@@ -22,6 +22,7 @@ from icub_cpg.robot import icub
 from icub_cpg.robot.icub import JOINT_NAMES
 from icub_cpg.sim import model as sim_model
 from icub_cpg.sim.robot import SimRobot
+from icub_cpg.sim.worlds import lowest_point
 
 LIMB = {
     "left_leg": ("l_hip_pitch", "l_lower_leg", 1.0),
@@ -30,39 +31,23 @@ LIMB = {
 """limb: (pitch joint, distal body, sign of the joint change that moves the limb forward)."""
 
 
-def lowest_point(m: mujoco.MjModel, d: mujoco.MjData, body: str) -> float:
-    """Height (m) of the lowest point of a body's colliding boxes, capsules and spheres."""
-    bid = m.body(body).id
-    best = np.inf
-    for g in range(m.ngeom):
-        if m.geom_bodyid[g] != bid or not m.geom_contype[g]:
-            continue
-        rot, size, c = d.geom_xmat[g].reshape(3, 3), m.geom_size[g], d.geom_xpos[g]
-        kind = m.geom_type[g]
-        if kind == mujoco.mjtGeom.mjGEOM_BOX:
-            z = c[2] - np.abs(rot[2] * size).sum()
-        elif kind == mujoco.mjtGeom.mjGEOM_CAPSULE:
-            z = c[2] - abs(rot[2, 2]) * size[1] - size[0]
-        else:
-            z = c[2] - m.geom_rbound[g]
-        best = min(best, z)
-    return float(best)
-
-
 def arcs(amplitude: float) -> dict[str, list[float]]:
     """Lowest-point height (mm) of the left hand and knee at -A, 0, +A along the swing."""
     robot = SimRobot(seed=0)
     m, d0 = robot.model, robot.data
     d = mujoco.MjData(m)
     adr = robot.info.qpos_adr
+    up = np.array([0.0, 0.0, 1.0])
     out = {}
     for limb, (joint, body, forward) in LIMB.items():
+        bid = m.body(body).id
+        geoms = [g for g in range(m.ngeom) if m.geom_bodyid[g] == bid and m.geom_contype[g]]
         row = []
         for dq in (-amplitude, 0.0, amplitude):
             d.qpos[:] = d0.qpos
             d.qpos[adr[JOINT_NAMES.index(joint)]] += forward * dq
             mujoco.mj_kinematics(m, d)
-            row.append(round(1000 * lowest_point(m, d, body), 1))
+            row.append(round(1000 * lowest_point(m, d, up, geoms), 1))
         out[limb] = row
     return out
 

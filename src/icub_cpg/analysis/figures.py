@@ -70,8 +70,9 @@ def fig_primitives() -> Figure:
     return fig
 
 
-def _shade_swing(ax: plt.Axes, t: np.ndarray, z: np.ndarray, **kw: object) -> None:
-    ax.fill_between(t, 0, 1, where=z > 0, transform=ax.get_xaxis_transform(), **kw)
+def _shade(ax: plt.Axes, t: np.ndarray, where: np.ndarray, **kw: object) -> None:
+    """Shade the full height of ``ax`` where ``where`` holds."""
+    ax.fill_between(t, 0, 1, where=where, transform=ax.get_xaxis_transform(), **kw)
 
 
 def fig_swing_stance() -> Figure:
@@ -99,7 +100,7 @@ def fig_swing_stance() -> Figure:
         mp.set(mu=0.04, omega_swing=osw, omega_stance=ost)
         mp.run(3.0)
         r = _schedule(mp, 5.0, {})
-        _shade_swing(ax, r["t"], r["z"][:, 0], color=BLUE, alpha=0.15, label="swing (z > 0)")
+        _shade(ax, r["t"], r["z"][:, 0] > 0, color=BLUE, alpha=0.15, label="swing (z > 0)")
         ax.plot(r["t"], r["x"][:, 0], color=BLACK, label="x")
         ax.plot(r["t"], r["z"][:, 0], color=GREY, ls=":", label="z")
         ax.set_title(
@@ -169,10 +170,8 @@ def fig_feedback() -> Figure:
     ax0.plot(np.arange(len(free)) * DT, free[:, 0], color=BLACK, lw=1, label="unperturbed")
     ax0.plot(np.arange(len(fast)) * DT, fast[:, 0], color=RED, label="fast transition")
     ax0.plot(t, stop[:, 0], color=BLUE, ls="--", label="stop")
-    ax0.fill_between(t, 0, 1, where=zn == END_OF_SWING, transform=ax0.get_xaxis_transform(),
-                     color="0.8")  # fmt: skip
-    ax0.fill_between(t, 0, 1, where=zn == END_OF_STANCE, transform=ax0.get_xaxis_transform(),
-                     color="0.55")  # fmt: skip
+    _shade(ax0, t, zn == END_OF_SWING, color="0.8")
+    _shade(ax0, t, zn == END_OF_STANCE, color="0.55")
     ax0.set_xlabel("time (s)")
     ax0.set_ylabel("x - y (rad)")
     ax0.set_title("x over time (shaded: zones of the stop orbit)")

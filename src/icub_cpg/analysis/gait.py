@@ -104,6 +104,16 @@ def lag_cycles(events: np.ndarray, reference: np.ndarray) -> float:
     return circular_mean(np.array(lags))
 
 
+def phase_apart(phase: dict[str, float | None], a: str, b: str) -> float | None:
+    """How far apart (cycles, 0-0.5) limbs ``a`` and ``b`` touch down, from
+    :attr:`GaitSummary.phase`; None when either phase is unknown."""
+    pa, pb = phase.get(a), phase.get(b)
+    if pa is None or pb is None or not (math.isfinite(pa) and math.isfinite(pb)):
+        return None
+    d = (pa - pb) % 1.0
+    return min(d, 1.0 - d)
+
+
 @dataclass(frozen=True)
 class GaitSummary:
     """What ``icub-cpg crawl --json`` reports about a run."""

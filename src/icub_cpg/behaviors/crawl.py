@@ -257,7 +257,6 @@ class Crawler:
                 slave[i + 1] = i
                 gain[i + 1] = p.lift_hip_roll / a
         goal = self._goal0.copy()
-        self._goal = goal.copy()  # without steering
         goal[_TORSO_ROLL] += p.turn_roll_gain * turn
         self._amp = np.sqrt(np.maximum(mu[list(PITCH)], 0.0))
         if steer:

@@ -549,9 +549,14 @@ def _geom_points(model, data, g) -> np.ndarray:
     return pos[None], size[0]
 
 
-def _lowest(model, data, normal, geoms) -> float:
-    return min(float((_geom_points(model, data, g)[0] @ normal).min())
-               - _geom_points(model, data, g)[1] for g in geoms)  # fmt: skip
+def lowest_point(model: mujoco.MjModel, data: mujoco.MjData, normal: np.ndarray,
+                 geoms: list[int]) -> float:  # fmt: skip
+    """Lowest extent (m) of ``geoms`` along ``normal`` (boxes, capsules, spheres)."""
+    out = math.inf
+    for g in geoms:
+        points, radius = _geom_points(model, data, g)
+        out = min(out, float((points @ normal).min()) - radius)
+    return out
 
 
 def _robot_geoms(model) -> list[int]:
@@ -608,7 +613,7 @@ def _place_sitting(model, data) -> None:
     data.qpos[3:7] = (0.0, 0.0, 0.0, 1.0)  # root x backward -> facing world +x, upright
     data.qpos[0:3] = 0.0
     mujoco.mj_kinematics(model, data)
-    dist = _lowest(model, data, np.array([0.0, 0.0, 1.0]), _robot_geoms(model))
+    dist = lowest_point(model, data, np.array([0.0, 0.0, 1.0]), _robot_geoms(model))
     data.qpos[2] = -dist + 0.002
 
 
@@ -637,7 +642,7 @@ def _place_all_fours(model, data, degrees: float) -> None:
         data.qpos[3:7] = orient(pitch)
         data.qpos[0:3] = 0.0
         mujoco.mj_kinematics(model, data)
-        return _lowest(model, data, up, hands) - _lowest(model, data, up, knees)
+        return lowest_point(model, data, up, hands) - lowest_point(model, data, up, knees)
 
     # bracket the trunk pitch that puts hands and knees at one height, then bisect
     grid = np.linspace(-1.2, 1.2, 25)
@@ -660,7 +665,7 @@ def _place_all_fours(model, data, degrees: float) -> None:
     data.qpos[0:3] = 0.0
     mujoco.mj_kinematics(model, data)
     normal = floor_normal(model)
-    dist = _lowest(model, data, normal, _robot_geoms(model))
+    dist = lowest_point(model, data, normal, _robot_geoms(model))
     data.qpos[0:3] = normal * (-dist + 0.002)
 
 
