@@ -94,20 +94,25 @@ class CrawlParams:
     of the legs' (0: Table 1 alone)."""
     turn_ratio_gain: float = -0.176
     """Relative step-length change per rad of turn: left/right ratio ``1 - gain * turn``.
-    Negative: measured in this posture, a shorter left step turns the robot *right* (seeds
-    0-1, 30 s, ``turn = +0.3`` with gain +0.65 and no roll: -4 and -27 deg; with -0.65: +29
-    and +29 deg), so a left turn lengthens the left step."""
+    Negative, so a left turn lengthens the left step: in a candidate gait of the search (gain
+    0.65, no roll, ``turn = +0.3``, seeds 0-1, 30 s) a shorter left step turned the robot
+    *right* (-4 and -27 deg; with -0.65: +29 and +29).  At this gait's magnitude the effect
+    is within the run-to-run spread (``experiments/steering_sign.py``: +0.176 gave -13.6 and
+    +7.4 deg, -0.176 gave -29.8 and +1.9); the torso roll does the steering."""
     turn_roll_gain: float = -0.737
     """Torso roll (rad) per rad of turn.  Negative: measured in this posture, a positive
-    torso roll turns the robot right (0.15 rad, seeds 0-1, 30 s: -25 and -23 deg)."""
+    torso roll turns the robot right (``experiments/steering_sign.py``, ``turn = +0.3``,
+    seeds 0-1, 30 s, no step ratio: gain +0.737 gave -62.5 and -38.6 deg, -0.737 gave +27.1
+    and +35.6)."""
     ramp_s: float = 0.0
     """Time (s) over which the step amplitude grows from 0 when crawling starts.  Without it
     a crawl with a 0.8 s stance fell at 2.1 and 2.2 s (seeds 0, 1); with 3 s both ran 20 s.
     (As the default, 3 s made the 60 s heading, the turns and the touch faults worse.)"""
     heading_gain: float = 0.524
     """With ``turn = 0``: turn input per rad of heading error (heading hold); 0 disables.
-    The hold only works with steering gains of the right sign: with the earlier positive
-    gains it pushed the heading away (-63 and -32 deg in 60 s with this gait)."""
+    The hold needs steering gains of the right sign: with both gains' signs flipped the
+    heading drifted +17.0 and +31.2 deg in 60 s (seeds 0-1, ``experiments/steering_sign.py``)
+    against +0.5 and +0.3 with the defaults."""
     heading_limit: float = 0.131
     """Largest turn input (rad) the heading loop may use."""
     heading_restart: bool = False
