@@ -28,6 +28,9 @@ Physics choices and their sources
   and impratio 100 the creep is 0.3 mm in 10 s and the step is not slower (fewer constraint
   rows, Newton converges in ~1 iteration).  Solver Newton, iterations 100, ls_iterations 50
   (defaults; cutting them to 10/5 made the high-impratio solve diverge).
+* Constraint Jacobian ``sparse`` (MuJoCo's ``auto`` picks dense below 60 DoFs; the iCub has
+  38).  Same trajectories to the printed digits, and the crawl's step costs 54 instead of
+  80 us (seed 1, 10 s, ``mjTIMER_STEP``; the solve dominates while crawling).
 
 Speed (iCub holding all fours on the flat floor, physics only, one core of the 2-core dev VM,
 ``mj_step`` from Python): about 30 us per step, i.e. ~65x real time at 2 ms, ~100x at 3 ms.
@@ -100,7 +103,7 @@ __all__ = [
     "urdf_path",
 ]
 
-BUILDER_VERSION = "6"
+BUILDER_VERSION = "7"
 TIMESTEP = 2e-3
 IMPRATIO = 100.0
 EFFORT_CAP = 40.0
@@ -252,6 +255,7 @@ def _base_spec(urdf: Path) -> mujoco.MjSpec:
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
     spec.option.impratio = IMPRATIO
+    spec.option.jacobian = mujoco.mjtJacobian.mjJAC_SPARSE
     spec.compiler.autolimits = True
     spec.visual.global_.offwidth = 640
     spec.visual.global_.offheight = 480
