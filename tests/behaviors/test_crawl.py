@@ -53,6 +53,15 @@ def test_heading_of_the_root_frame() -> None:
     assert heading(np.array([0.0, 0, 0, 1.0])) == pytest.approx(0.0, abs=1e-12)
 
 
+def test_scalar_heading_equals_the_array_form() -> None:
+    from icub_cpg.robot.icub import base_heading
+
+    q = np.random.default_rng(3).normal(size=(200, 4))
+    q /= np.linalg.norm(q, axis=1, keepdims=True)
+    # equal to rounding: numpy's vectorised arctan2 and libm's differ in the last bit
+    assert np.allclose([heading(qi) for qi in q], base_heading(q), rtol=0, atol=1e-14)
+
+
 FIELDS = {
     "stance_s": (0.2, 5.0),
     "swing_s": (0.15, 2.0),

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from icub_cpg.cpg import FAST, NONE, STOP, MotorPrimitives, eq16_modes, phase_of, zone
+from icub_cpg.cpg import FAST, NONE, STOP, MotorPrimitives, eq16_mode, eq16_modes, phase_of, zone
 from icub_cpg.cpg.feedback import END_OF_STANCE, END_OF_SWING, LATE_SWING, MID
 
 
@@ -45,3 +45,20 @@ def test_modes_follow_the_seed_policies() -> None:
 def test_zone_width_is_checked() -> None:
     with pytest.raises(ValueError, match=r"^width:"):
         zone(*_at(0.1), width=0.3)
+
+
+def test_scalar_mode_equals_the_array_form() -> None:
+    """The per-limb form the crawler calls every tick applies the same rules, including at the
+    zone edges and with the swing-end stop switched off."""
+    rng = np.random.default_rng(7)
+    edges = np.array([0.0, 0.25, 0.45, 0.5, 0.95, 0.999])
+    ph = np.concatenate([rng.random(3000), np.repeat(edges, 40)])
+    x, z = _at(ph)
+    flags = rng.random((4, len(ph))) < 0.5
+    for stop in (True, False):
+        ref = eq16_modes(x, z, flags[0], flags[1], stop_at_swing_end=stop,
+                         touchdown=flags[2], lost=flags[3])  # fmt: skip
+        got = [eq16_mode(p, *f, stop_at_swing_end=stop)
+               for p, f in zip(phase_of(x, z), flags.T, strict=True)]  # fmt: skip
+        assert np.array_equal(got, ref)
+        assert set(np.unique(ref)) == {NONE, FAST, STOP}

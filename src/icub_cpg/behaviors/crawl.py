@@ -35,16 +35,22 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from icub_cpg.cpg import TROT, MotorPrimitives, embed, eq16_modes
-from icub_cpg.cpg.feedback import NONE, STOP
-from icub_cpg.robot.icub import CRAWL_DOFS, JOINT_NAMES, LIMBS, base_heading, posture_vector
+from icub_cpg.cpg import TROT, MotorPrimitives, embed
+from icub_cpg.cpg.feedback import NONE, STOP, eq16_mode
+from icub_cpg.robot.icub import CRAWL_DOFS, JOINT_NAMES, LIMBS, posture_vector
 from icub_cpg.robot.protocol import Reading, Robot
 
 PITCH = (0, 4, 8, 12)  # pitch oscillators of left_arm, right_arm, left_leg, right_leg
+_PS = slice(0, 13, 4)  # the same, as a slice (views instead of copies)
+# Eq 15 slaves: shoulder roll and elbow of each arm, hip roll of each leg, and their limbs
+_SLAVE_DOF = np.array([1, 3, 5, 7, 9, 13])
+_SLAVE_LIMB = np.array([0, 0, 1, 1, 2, 3])
 _TORSO_ROLL = CRAWL_DOFS.index("torso_roll")
 SIGN = np.ones(len(CRAWL_DOFS))
 SIGN[[8, 12]] = -1.0  # hip pitch = -x: swing (x decreasing) moves the knee forward
 _OTHER_PAIR = {0: (1, 2), 1: (0, 3), 2: (0, 3), 3: (1, 2)}  # limbs of the other diagonal pair
+_PAIR_A = np.array([a for a, _ in _OTHER_PAIR.values()])
+_PAIR_B = np.array([b for _, b in _OTHER_PAIR.values()])
 
 
 TURN_START_S = 3.0  # a commanded turn starts this long after crawling starts ...
@@ -53,8 +59,10 @@ SELF_CHECK_S = 0.3  # the pads are checked for load during the first 0.3 s of a 
 
 
 def heading(quat: np.ndarray) -> float:
-    """Crawling direction (rad) of a root-link quaternion (w, x, y, z)."""
-    return float(base_heading(quat))
+    """Crawling direction (rad) of a root-link quaternion (w, x, y, z); the scalar form of
+    :func:`~icub_cpg.robot.icub.base_heading` (called every control tick)."""
+    w, x, y, z = (float(v) for v in quat)
+    return math.atan2(-(2.0 * (x * y + w * z)), -(1.0 - 2.0 * (y * y + z * z)))
 
 
 def _check(name: str, value: float, lo: float, hi: float) -> float:
@@ -153,15 +161,20 @@ class Crawler:
         self.control_dt = control_dt
         self.dof_index = np.array([JOINT_NAMES.index(j) for j in CRAWL_DOFS])
         self.mp: MotorPrimitives | None = None
-        self.contact = np.zeros(4, bool)
-        self._stop_time = np.zeros(4)
-        self._no_contact_stance = np.zeros(4)
-        self._distrust = np.zeros(4, bool)
+        # per-limb state (left_arm, right_arm, left_leg, right_leg) as Python lists: the
+        # manager's logic runs on 4 scalars per tick, where numpy's per-call cost dominates
+        self.contact = [False] * 4
+        self._stop_time = [0.0] * 4
+        self._no_contact_stance = [0.0] * 4
+        self._distrust = [False] * 4
         self._max_force: np.ndarray | None = None
-        self._sent_modes = np.zeros(4, int)
-        self._was_stance = np.zeros(4, bool)
-        self._lifted = np.zeros(4, bool)  # has left the ground during this swing
-        self._landed = np.zeros(4, bool)  # has been on the ground during this stance
+        self._sent_modes = [NONE] * 4
+        self._was_stance = [False] * 4
+        self._lifted = [False] * 4  # has left the ground during this swing
+        self._landed = [False] * 4  # has been on the ground during this stance
+        self._amp_list = [0.0] * 4
+        self._lift_for: CrawlParams | None = None
+        self._lift = np.zeros(6)
         self.shoulder_ratio = 0.64
         self.log: dict[str, list] = {"t": [], "x": [], "z": [], "mode": [], "contact": []}
         self._t0: float | None = None
@@ -188,6 +201,7 @@ class Crawler:
         st["y"][:] = q
         mp.set(goal=goal0)
         self.mp = mp
+        self._x, self._y, self._z = st["x"], st["y"], st["z"]  # views of the state
         self._goal0 = goal0
         self._t0 = reading.time
         # self-check: on all fours every limb carries load; a pad that reads none during the
@@ -241,32 +255,30 @@ class Crawler:
         turn = p.turn if turn is None else turn
         self._turn_now = turn
         n = len(CRAWL_DOFS)
-        amp_hip = np.full(2, p.step_amplitude * max(self._ramp, 0.05))
+        amp_hip = p.step_amplitude * max(self._ramp, 0.05)
         ratio = 1.0 - p.turn_ratio_gain * turn  # left / right step-length ratio
         left, right = 2.0 * ratio / (1.0 + ratio), 2.0 / (1.0 + ratio)
         amps = np.array([self.shoulder_ratio * left, self.shoulder_ratio * right, left, right])
-        amps *= amp_hip[0]
+        amps *= amp_hip
         mu = np.full(n, -1.0)
-        for limb, i in enumerate(PITCH):
-            mu[i] = amps[limb] ** 2 if amps[limb] > 1e-4 else -1.0
-        slave = np.full(n, -1)
+        mu[_PS] = np.where(amps > 1e-4, amps * amps, -1.0)
+        # Eq 15 weights from the lift wanted at mid-swing: arms lift shoulder roll and elbow
+        # with their shoulder pitch, legs the hip roll with their hip pitch
+        if self._lift_for is not p:
+            self._lift = np.array([p.lift_shoulder_roll, p.lift_elbow] * 2 + [p.lift_hip_roll] * 2)
+            self._lift_for = p
+        lift = self._lift
         gain = np.zeros(n)
-        lift = {1: p.lift_shoulder_roll, 3: p.lift_elbow}
-        for limb, i in enumerate(PITCH):
-            a = max(amps[limb], 1e-3)
-            if limb < 2:  # arms: shoulder roll and elbow follow the shoulder pitch
-                for off, w in lift.items():
-                    slave[i + off] = i
-                    gain[i + off] = w / a
-            else:  # legs: hip roll follows the hip pitch
-                slave[i + 1] = i
-                gain[i + 1] = p.lift_hip_roll / a
+        gain[_SLAVE_DOF] = lift / np.maximum(amps, 1e-3)[_SLAVE_LIMB]
         goal = self._goal0.copy()
         goal[_TORSO_ROLL] += p.turn_roll_gain * turn
-        self._amp = np.sqrt(np.maximum(mu[list(PITCH)], 0.0))
+        self._amp = np.sqrt(np.maximum(mu[_PS], 0.0))
+        self._amp_list = self._amp.tolist()
         if steer:
             self.mp.set(mu=mu, slave_gain=gain, goal=goal, restart=restart)
             return
+        slave = np.full(n, -1)
+        slave[_SLAVE_DOF] = np.array(PITCH)[_SLAVE_LIMB]
         self.mp.set(
             mu=mu,
             omega_swing=math.pi / p.swing_s,
@@ -284,15 +296,16 @@ class Crawler:
     # ------------------------------------------------------------------ control
     def _contacts(self, reading: Reading) -> np.ndarray:
         p = self.params
-        f = np.array([reading.touch.get(limb, 0.0) for limb in LIMBS])
+        f = [reading.touch.get(limb, 0.0) for limb in LIMBS]
         if self._max_force is not None:
             self._max_force = np.maximum(self._max_force, f)
             if reading.time - (self._t0 or 0.0) >= SELF_CHECK_S:
-                self._distrust = self._max_force < p.contact_on_n
+                self._distrust = (self._max_force < p.contact_on_n).tolist()
                 self.faulty_at_start = [lb for lb, bad in zip(LIMBS, self._distrust, strict=True)
                                         if bad]  # fmt: skip
                 self._max_force = None
-        self.contact = np.where(self.contact, f > p.contact_off_n, f > p.contact_on_n)
+        on, off = p.contact_on_n, p.contact_off_n
+        self.contact = [fi > off if c else fi > on for fi, c in zip(f, self.contact, strict=True)]
         return self.contact
 
     def _steer(self, reading: Reading) -> None:
@@ -307,7 +320,7 @@ class Crawler:
         if p.turn == 0.0 and p.heading_gain > 0 and self._heading0 is not None:
             err = heading(reading.base_quat) - self._heading0
             err = (err + math.pi) % (2 * math.pi) - math.pi
-            turn = float(np.clip(-p.heading_gain * err, -p.heading_limit, p.heading_limit))
+            turn = min(max(-p.heading_gain * err, -p.heading_limit), p.heading_limit)
             turn = round(turn, 2)  # re-send only on a 0.01 rad change
         if ramp != self._ramp:
             self._ramp = ramp
@@ -319,37 +332,41 @@ class Crawler:
         mp = self.mp
         assert mp is not None, "start() first"
         self._steer(reading)
-        st = mp.state
-        idx = list(PITCH)
-        x_rel = st["x"][idx] - st["y"][idx]
-        z = st["z"][idx]
+        p, dt = self.params, self.control_dt
+        x_rel = (self._x[_PS] - self._y[_PS]).tolist()
+        z = self._z[_PS].tolist()
         contact = self._contacts(reading)
-        stance = z < 0.0
-        # a pad silent through a whole stance is distrusted until it reads contact again
-        silent = self._no_contact_stance + self.control_dt
-        self._no_contact_stance = np.where(stance & ~contact, silent, 0.0)
-        self._distrust |= self._no_contact_stance > self.params.stance_s
-        self._distrust &= ~contact
-        believed = np.where(self._distrust, stance, contact)
-        new_phase = stance != self._was_stance
-        self._was_stance = stance
-        self._lifted = np.where(new_phase, False, self._lifted) | (~stance & ~believed)
-        self._landed = np.where(new_phase, False, self._landed) | (stance & believed)
-        modes = np.full(4, NONE)
-        if self.params.feedback:
-            support = np.array([believed[a] and believed[b] for a, b in _OTHER_PAIR.values()])
-            modes = eq16_modes(x_rel, z, believed, support,
-                               touchdown=believed & self._lifted,
-                               lost=~believed & self._landed)  # fmt: skip
-            # feedback shapes a rhythm on its limit cycle; it must not stop one from starting
-            modes[np.hypot(x_rel, z) < 0.7 * self._amp] = NONE
-            modes[self._distrust] = NONE  # a faulty pad's limb runs open loop
-            held = modes == STOP
-            self._stop_time = np.where(held, self._stop_time + self.control_dt, 0.0)
-            modes[self._stop_time > self.params.max_stop_s] = NONE
-        if not np.array_equal(modes, self._sent_modes):  # re-send only on a change
+        believed = [False] * 4
+        for i in range(4):
+            stance = z[i] < 0.0
+            c = contact[i]
+            # a pad silent through a whole stance is distrusted until it reads contact again
+            silent = self._no_contact_stance[i] + dt if stance and not c else 0.0
+            self._no_contact_stance[i] = silent
+            self._distrust[i] = (self._distrust[i] or silent > p.stance_s) and not c
+            b = stance if self._distrust[i] else c
+            believed[i] = b
+            new_phase = stance != self._was_stance[i]
+            self._was_stance[i] = stance
+            self._lifted[i] = (self._lifted[i] and not new_phase) or (not stance and not b)
+            self._landed[i] = (self._landed[i] and not new_phase) or (stance and b)
+        modes = [NONE] * 4
+        if p.feedback:
+            for i, (ja, jb) in _OTHER_PAIR.items():
+                b = believed[i]
+                phase = math.atan2(z[i], x_rel[i]) / (2.0 * math.pi) % 1.0
+                support = believed[ja] and believed[jb]
+                touchdown, lost = b and self._lifted[i], not b and self._landed[i]
+                m = eq16_mode(phase, b, support, touchdown, lost)
+                # feedback shapes a rhythm on its limit cycle; it must not stop one starting
+                if math.hypot(x_rel[i], z[i]) < 0.7 * self._amp_list[i] or self._distrust[i]:
+                    m = NONE  # (and a faulty pad's limb runs open loop)
+                held = self._stop_time[i] + dt if m == STOP else 0.0
+                self._stop_time[i] = held
+                modes[i] = NONE if held > p.max_stop_s else m
+        if modes != self._sent_modes:  # re-send only on a change
             all_modes = np.zeros(len(CRAWL_DOFS), int)
-            all_modes[idx] = modes
+            all_modes[_PS] = modes
             mp.transition(all_modes)
             self._sent_modes = modes
         out = mp.step()
@@ -358,7 +375,7 @@ class Crawler:
         lg = self.log
         lg["t"].append(reading.time)
         lg["x"].append(x_rel)
-        lg["z"].append(z.copy())
+        lg["z"].append(z)
         lg["mode"].append(modes)
-        lg["contact"].append(contact.copy())
+        lg["contact"].append(contact)  # a new list every tick (_contacts)
         return targets

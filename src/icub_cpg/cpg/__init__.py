@@ -9,7 +9,7 @@
 """
 
 from icub_cpg.cpg.coupling import LIMBS, TROT, embed
-from icub_cpg.cpg.feedback import FAST, NONE, STOP, eq16_modes, phase_of, zone
+from icub_cpg.cpg.feedback import FAST, NONE, STOP, eq16_mode, eq16_modes, phase_of, zone
 from icub_cpg.cpg.primitives import DEFAULTS, MU_OFF, PARAMETERS, MotorPrimitives
 
 __all__ = [
@@ -23,6 +23,7 @@ __all__ = [
     "TROT",
     "MotorPrimitives",
     "embed",
+    "eq16_mode",
     "eq16_modes",
     "phase_of",
     "zone",

@@ -80,3 +80,26 @@ def eq16_modes(
     if stop_at_swing_end:
         out[(zn == END_OF_SWING) & ~contact] = STOP
     return out
+
+
+def eq16_mode(
+    phase: float,
+    contact: bool,
+    support: bool,
+    touchdown: bool,
+    lost: bool,
+    width: float = 0.05,
+    stop_at_swing_end: bool = True,
+) -> int:
+    """:func:`eq16_modes` for one limb at oscillator ``phase`` (cycles, :func:`phase_of`), in
+    plain Python: a manager calling it for 4 limbs every control tick spends a few
+    microseconds instead of the ~20 that the array version's overhead costs."""
+    if phase >= 1.0 - width:  # end of stance
+        if not support:
+            return STOP
+        return FAST if lost else NONE
+    if 0.25 <= phase < 0.5:  # second half of swing; END_OF_SWING is its last ``width``
+        if stop_at_swing_end and phase >= 0.5 - width and not contact:
+            return STOP
+        return FAST if touchdown else NONE
+    return NONE

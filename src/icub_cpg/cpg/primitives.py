@@ -118,8 +118,12 @@ _BOUNDS: dict[str, tuple[float, bool]] = {
     "clock_a": (0.0, False),
 }
 
+_DERIVED_FROM = frozenset({"mu", "b", "p", "d"})
+"""Parameters whose derived kernel rows (``_derive``) must be recomputed when they change."""
+
 PARAMETERS = (*_ROW, "omega", "clock_phase", "clock_omega", "clock_a", "coupling", "coupling_phase")
 """Every name :meth:`MotorPrimitives.set` accepts."""
+_PARAMETER_SET = frozenset(PARAMETERS)
 
 STATE_NAMES = ("x", "z", "y", "v", "h")
 _STATE_ROW = {"x": K.X, "z": K.Z, "y": K.Y, "v": K.V, "h": K.H}
@@ -138,7 +142,7 @@ def _finite_array(name: str, value: Any) -> np.ndarray:
         raise ValueError(
             f"{name}: expected a number or an array of numbers, got {value!r}"
         ) from None
-    if not np.all(np.isfinite(arr)):
+    if not np.isfinite(arr).all():
         raise ValueError(f"{name}: values must be finite (got NaN or infinity)")
     return arr
 
@@ -202,6 +206,8 @@ class MotorPrimitives:
     def _broadcast(self, name: str, value: Any) -> np.ndarray:
         arr = _finite_array(name, value)
         shape = (self.batch, self.n)
+        if arr.shape == (self.n,) and not self.batched:
+            return arr[None, :]  # the (1, n) view: same as broadcasting, but cheaper
         allowed = [(), (self.n,)]
         if self.batched:
             allowed.append(shape)
@@ -250,8 +256,8 @@ class MotorPrimitives:
         before anything is changed: a bad value raises ``ValueError`` naming the parameter
         and leaves the network as it was.
         """
-        unknown = sorted(set(params) - set(PARAMETERS))
-        if unknown:
+        if not _PARAMETER_SET.issuperset(params):
+            unknown = sorted(set(params) - _PARAMETER_SET)
             raise ValueError(
                 f"{unknown[0]}: unknown parameter (known: {', '.join(sorted(PARAMETERS))})"
             )
@@ -271,10 +277,11 @@ class MotorPrimitives:
                 if np.any(arr == np.arange(self.n)):
                     raise ValueError("slave_to: a DoF cannot be slaved to itself")
             staged[name] = arr
-        mins = staged.get("freeze_min_steps", self._P[:, K.FMIN, :])
-        maxs = staged.get("freeze_max_steps", self._P[:, K.FMAX, :])
-        if np.any(np.asarray(maxs) < np.asarray(mins)):
-            raise ValueError("freeze_max_steps: must be >= freeze_min_steps")
+        if "freeze_min_steps" in staged or "freeze_max_steps" in staged:
+            mins = staged.get("freeze_min_steps", self._P[:, K.FMIN, :])
+            maxs = staged.get("freeze_max_steps", self._P[:, K.FMAX, :])
+            if np.any(np.asarray(maxs) < np.asarray(mins)):
+                raise ValueError("freeze_max_steps: must be >= freeze_min_steps")
 
         if "coupling" in staged or "coupling_phase" in staged:
             self._coupling = staged.get("coupling", self._coupling)
@@ -304,28 +311,35 @@ class MotorPrimitives:
                 self._CL[:, K.CA] = arr
             else:
                 self._P[:, _ROW[name], :] = arr
-        self._derive()
+        if not _DERIVED_FROM.isdisjoint(staged):
+            self._derive(staged)
 
     def _seed_rhythm(self, mu_new: np.ndarray) -> None:
         """Start a rhythm switched on from rest: (x - y, z) = (0, 0) is an equilibrium (unstable
         for m > 0) that the state would never leave; z (not the output x) is set to
         ``SEED * sqrt(m)``, from which the rhythm reaches 98 % of its amplitude in ~4/(a m) s."""
         S = self._S
-        off = self._P[:, K.MU, :] <= 0.0
+        start = (self._P[:, K.MU, :] <= 0.0) & (mu_new > 0.0)
+        if not start.any():  # no rhythm switched on (the common case: an amplitude change)
+            return
         r2 = (S[:, K.X, :] - S[:, K.Y, :]) ** 2 + S[:, K.Z, :] ** 2
-        start = off & (mu_new > 0.0) & (r2 < (SEED**2) * mu_new)
+        start &= r2 < (SEED**2) * mu_new
         S[:, K.Z, :][start] = SEED * np.sqrt(mu_new[start])
 
-    def _derive(self) -> None:
+    def _derive(self, changed: Any = _DERIVED_FROM) -> None:
+        """Recompute the kernel rows derived from the parameters in ``changed``."""
         P = self._P
-        mu = P[:, K.MU, :]
-        P[:, K.AMP, :] = np.sqrt(np.maximum(mu, 0.0))
-        P[:, K.ANORM, :] = np.where(mu != 0.0, np.sqrt(np.abs(mu)), 1.0)
-        P[:, K.EXPD, :] = np.exp(-P[:, K.D_, :] * self._h)
-        p4 = P[:, K.P_, :] ** 4
-        b = P[:, K.B_, :]
-        P[:, K.KV, :] = self._h * p4 * 0.25 * b * b
-        P[:, K.IV, :] = 1.0 / (1.0 + self._h * p4 * b)
+        if "mu" in changed:
+            mu = P[:, K.MU, :]
+            P[:, K.AMP, :] = np.sqrt(np.maximum(mu, 0.0))
+            P[:, K.ANORM, :] = np.where(mu != 0.0, np.sqrt(np.abs(mu)), 1.0)
+        if "d" in changed:
+            P[:, K.EXPD, :] = np.exp(-P[:, K.D_, :] * self._h)
+        if "p" in changed or "b" in changed:
+            p4 = P[:, K.P_, :] ** 4
+            b = P[:, K.B_, :]
+            P[:, K.KV, :] = self._h * p4 * 0.25 * b * b
+            P[:, K.IV, :] = 1.0 / (1.0 + self._h * p4 * b)
 
     def get(self, name: str) -> np.ndarray:
         """The current value of a parameter (a copy), shape ``(n,)`` or ``(B, n)``."""
