@@ -126,6 +126,11 @@ class CrawlParams:
     heading_restart: bool = False
     """True: each heading correction is a new discrete movement of the torso roll (Eq 3's go
     command restarts, so corrections lag); False: the goal moves without a restart."""
+    swing_end_stop: bool = True
+    """Eq 16's swing-to-stance stop: a limb not yet down at the end of swing waits.  It costs
+    speed on the flat and pays on the slope: without it (10 seeds, 20 s) the flat distance
+    rose from 1.93 to 2.00 m, but on the 8 deg slope the climb fell from 0.73 to 0.63 m and
+    1 of 10 runs fell (``experiments/feedback_rules.py``)."""
     max_stop_s: float = 0.4
     """Longest an Eq 16 stop may hold a limb (s)."""
     contact_on_n: float = 10.0
@@ -357,7 +362,8 @@ class Crawler:
                 phase = math.atan2(z[i], x_rel[i]) / (2.0 * math.pi) % 1.0
                 support = believed[ja] and believed[jb]
                 touchdown, lost = b and self._lifted[i], not b and self._landed[i]
-                m = eq16_mode(phase, b, support, touchdown, lost)
+                m = eq16_mode(phase, b, support, touchdown, lost,
+                              stop_at_swing_end=p.swing_end_stop)  # fmt: skip
                 # feedback shapes a rhythm on its limit cycle; it must not stop one starting
                 if math.hypot(x_rel[i], z[i]) < 0.7 * self._amp_list[i] or self._distrust[i]:
                     m = NONE  # (and a faulty pad's limb runs open loop)

@@ -1,0 +1,54 @@
+"""What each part of the touch feedback costs and buys: flat ground, the 8 deg slope, pushes.
+
+For each variant (a JSON object of ``CrawlParams`` changes), crawls 20 s on seeds 0..N-1 on
+the flat and on the 8 deg slope, and with lateral pushes at mid-run; prints falls, the mean
+distance along the start heading and the mean absolute heading change.
+
+    .venv/bin/python experiments/feedback_rules.py                       # defaults, open loop
+    .venv/bin/python experiments/feedback_rules.py '{"swing_end_stop": false}' \
+        '{"max_stop_s": 0.15}' --push 3 25          # the runs behind the notes
+
+The defaults and ``{"feedback": false}`` are always included unless ``--no-open-loop``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+import numpy as np
+
+from icub_cpg.cli.crawl import run_many
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("variants", nargs="*", help="JSON objects of CrawlParams changes")
+    ap.add_argument("--seeds", type=int, default=10)
+    ap.add_argument("--push", type=float, nargs="*", default=[3.0], help="impulses, N s")
+    ap.add_argument("--no-open-loop", action="store_true", help="skip the default pair")
+    args = ap.parse_args()
+    variants = [] if args.no_open_loop else [{}, {"feedback": False}]
+    variants += [json.loads(v) for v in args.variants]
+    conditions = [("flat", 0.0, 0.0), ("slope 8 deg", 8.0, 0.0)]
+    conditions += [(f"push {p:g} N s", 0.0, p) for p in args.push]
+    jobs = [
+        (v, s, 20.0, slope, None, push)
+        for v in variants
+        for _, slope, push in conditions
+        for s in range(args.seeds)
+    ]
+    res = iter(run_many(jobs, label="feedback rules"))
+    print(f"{'variant':32s} {'condition':14s} falls  distance m  |heading| deg")
+    for v in variants:
+        for name, _, _ in conditions:
+            rs = [next(res) for _ in range(args.seeds)]
+            falls = sum(r["fell"] for r in rs)
+            dist = np.mean([r["distance_m"] for r in rs])
+            head = np.mean([abs(r["heading_change_deg"]) for r in rs])
+            print(f"{json.dumps(v):32s} {name:14s} {falls:2d}/{len(rs):<3d} {dist:8.3f}"
+                  f"  {head:10.1f}")  # fmt: skip
+
+
+if __name__ == "__main__":
+    main()
