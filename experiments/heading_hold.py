@@ -1,0 +1,49 @@
+"""How well the heading hold keeps the crawl straight: the whole 60 s, not only its end.
+
+For each variant (a JSON object of ``CrawlParams`` changes; the defaults are always first),
+crawls 60 s straight ahead on seeds 0-3 and prints, per seed, the heading change at the end
+and the largest heading excursion during the run (deg), and the mean speed.
+
+    .venv/bin/python experiments/heading_hold.py '{"heading_limit": 0.25}' '{"heading_limit": 0.4}'
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from multiprocessing import get_context
+from typing import Any
+
+import numpy as np
+
+
+def _run(job: tuple[dict[str, Any], int]) -> tuple[float, float, float, bool]:
+    from icub_cpg.behaviors.crawl import CrawlParams
+    from icub_cpg.cli.crawl import crawl_once, summary
+    from icub_cpg.robot.icub import base_heading
+
+    kw, seed = job
+    rec, _ = crawl_once(CrawlParams(**kw), 60.0, seed=seed)
+    h = np.degrees(np.unwrap(base_heading(rec.arrays()["base_quat"])))
+    h -= h[0]
+    s = summary(rec)
+    return float(h[-1]), float(np.abs(h).max()), s["speed_mps"], s["fell"]
+
+
+def main() -> None:
+    variants = [{}] + [json.loads(v) for v in sys.argv[1:]]
+    seeds = range(4)
+    jobs = [(v, s) for v in variants for s in seeds]
+    with get_context("spawn").Pool(2) as pool:
+        res = iter(pool.map(_run, jobs))
+    for v in variants:
+        rs = [next(res) for _ in seeds]
+        ends = " ".join(f"{r[0]:+6.1f}" for r in rs)
+        peaks = " ".join(f"{r[1]:4.0f}" for r in rs)
+        speed, falls = np.mean([r[2] for r in rs]), sum(r[3] for r in rs)
+        print(f"{json.dumps(v):40s} end {ends} | largest {peaks} | "
+              f"speed {speed:.3f} m/s, falls {falls}")  # fmt: skip
+
+
+if __name__ == "__main__":
+    main()
