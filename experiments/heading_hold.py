@@ -1,16 +1,17 @@
 """How well the heading hold keeps the crawl straight: the whole 60 s, not only its end.
 
 For each variant (a JSON object of ``CrawlParams`` changes; the defaults are always first),
-crawls 60 s straight ahead on seeds 0-3 and prints, per seed, the heading change at the end
-and the largest heading excursion during the run (deg), and the mean speed.
+crawls 60 s straight ahead on seeds 0-3 (or ``--seeds``) and prints, per seed, the heading
+change at the end and the largest heading excursion during the run (deg), and the mean speed.
 
     .venv/bin/python experiments/heading_hold.py '{"heading_limit": 0.25}' '{"heading_limit": 0.4}'
+    .venv/bin/python experiments/heading_hold.py '{"heading_gain": 0}' --seeds 4 5 6 7
 """
 
 from __future__ import annotations
 
+import argparse
 import json
-import sys
 from multiprocessing import get_context
 from typing import Any
 
@@ -31,8 +32,12 @@ def _run(job: tuple[dict[str, Any], int]) -> tuple[float, float, float, bool]:
 
 
 def main() -> None:
-    variants = [{}] + [json.loads(v) for v in sys.argv[1:]]
-    seeds = range(4)
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("variants", nargs="*", help="JSON objects of CrawlParams changes")
+    ap.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2, 3])
+    args = ap.parse_args()
+    variants = [{}] + [json.loads(v) for v in args.variants]
+    seeds = args.seeds
     jobs = [(v, s) for v in variants for s in seeds]
     with get_context("spawn").Pool(2) as pool:
         res = iter(pool.map(_run, jobs))

@@ -68,6 +68,7 @@ FIELDS = {
     "step_amplitude": (0.0, 0.45),
     "turn": (-0.5, 0.5),
     "coupling": (0.0, 3.0),
+    "fast_force": (0.0, 2000.0),
 }
 
 

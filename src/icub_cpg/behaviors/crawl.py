@@ -131,6 +131,14 @@ class CrawlParams:
     speed on the flat and pays on the slope: without it (10 seeds, 20 s) the flat distance
     rose from 1.93 to 2.00 m, but on the 8 deg slope the climb fell from 0.73 to 0.63 m and
     1 of 10 runs fell (``experiments/feedback_rules.py``)."""
+    fast_force: float = 200.0
+    """``F`` of Eq 16's fast transition (``u = -sign(z) F``): how hard a touch event pushes
+    the oscillator into the next phase.  A softer push is faster and climbs better, but the
+    robot then turns right: with 70 (10 seeds, 20 s; ``experiments/feedback_rules.py``) the
+    flat distance rose from 1.93 to 2.45 m, after a 3 N s push from 1.92 to 2.44 m (open
+    loop: 2.23 and 2.22), the 8 deg climb from 0.73 to 0.78 m; but the 60 s heading ended at
+    -18 to -25 deg on seeds 0-3 (``experiments/heading_hold.py``), and ``turn = +0.3`` then
+    barely turned left (+0.7 and +29 deg in 30 s)."""
     max_stop_s: float = 0.4
     """Longest an Eq 16 stop may hold a limb (s)."""
     contact_on_n: float = 10.0
@@ -151,6 +159,7 @@ class CrawlParams:
         _check("turn_ratio_gain", self.turn_ratio_gain, -1.9, 1.9)
         _check("turn_roll_gain", self.turn_roll_gain, -2.0, 2.0)
         _check("max_stop_s", self.max_stop_s, 0.0, 5.0)
+        _check("fast_force", self.fast_force, 0.0, 2000.0)
         _check("ramp_s", self.ramp_s, 0.0, 30.0)
         _check("heading_gain", self.heading_gain, 0.0, 5.0)
         _check("heading_limit", self.heading_limit, 0.0, 0.5)
@@ -292,6 +301,7 @@ class Crawler:
             slave_gain=gain,
             goal=goal,
             restart=restart,
+            F=p.fast_force,
         )
 
     def with_changes(self, **changes: float | bool) -> CrawlParams:
