@@ -2,7 +2,8 @@
 
 For each variant (a JSON object of ``CrawlParams`` changes; the defaults are always first),
 crawls 60 s straight ahead on seeds 0-3 (or ``--seeds``) and prints, per seed, the heading
-change at the end and the largest heading excursion during the run (deg), and the mean speed.
+change at the end (``heading_change_deg``) and the largest heading excursion during the run
+(deg), both with the root link's swing within each gait cycle averaged out, and the speed.
 
     .venv/bin/python experiments/heading_hold.py '{"heading_limit": 0.25}' '{"heading_limit": 0.4}'
     .venv/bin/python experiments/heading_hold.py '{"heading_gain": 0}' --seeds 4 5 6 7
@@ -28,7 +29,10 @@ def _run(job: tuple[dict[str, Any], int]) -> tuple[float, float, float, bool]:
     h = np.degrees(np.unwrap(base_heading(rec.arrays()["base_quat"])))
     h -= h[0]
     s = summary(rec)
-    return float(h[-1]), float(np.abs(h).max()), s["speed_mps"], s["fell"]
+    # the root link yaws +-25 deg within every cycle: average that out over one cycle
+    n = max(1, round((s["cycle_s"] or 1.0) / 0.01))
+    smooth = np.convolve(h, np.ones(n) / n, mode="valid")
+    return s["heading_change_deg"], float(np.abs(smooth).max()), s["speed_mps"], s["fell"]
 
 
 def main() -> None:

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from icub_cpg.analysis.gait import clean, contacts, lag_cycles, summarize
+from icub_cpg.analysis.gait import clean, contacts, cycle_heading, lag_cycles, summarize
 from icub_cpg.robot.icub import base_heading
 
 DT = 0.01
@@ -55,6 +55,30 @@ def test_turning_radius_of_a_circle() -> None:
     s = summarize(t, touch, pos, quat)
     assert s.heading_change_deg == pytest.approx(math.degrees(w * t[-1]), abs=0.1)
     assert s.turning_radius_m == pytest.approx(R, rel=0.01)
+
+
+def test_cycle_heading_removes_the_swing_within_a_cycle() -> None:
+    n = 120
+    k = np.arange(10 * n)
+    steady = 0.002 * k  # rad per sample
+    swing = math.radians(25) * np.sin(2 * np.pi * k / n + 0.7)
+    assert cycle_heading(steady + swing, n) == pytest.approx(steady[-1], abs=1e-9)
+    assert abs(swing[-1]) > math.radians(10)  # the last sample alone would be far off
+    assert cycle_heading(steady[:150], n) == steady[149]  # too short: the last sample
+
+
+def test_heading_change_of_a_crawl_that_yaws_within_each_step() -> None:
+    t = np.arange(0, 30, DT)
+    period, w = 1.2, -0.01  # s, rad/s: a slow right turn ...
+    swing = math.radians(25) * np.sin(2 * np.pi * t / period + 1.6) * (t > 1.0)  # +-25 deg
+    h = w * t + swing  # from rest (the reference) into a slow turn swinging with every step
+    lags = {"left_arm": 0.5, "right_arm": 0.0, "left_leg": 0.0, "right_leg": 0.5}
+    touch = np.column_stack([_touch(t, period, 0.7, lags[k]) for k in lags])
+    pos = np.column_stack([0.06 * t, np.zeros_like(t), np.full_like(t, 0.38)])
+    quat = np.array([_quat_for_heading(x) for x in h])
+    s = summarize(t, touch, pos, quat)
+    assert s.heading_change_deg == pytest.approx(math.degrees(w * t[-1]), abs=0.5)
+    assert abs(math.degrees(h[-1] - h[0] - w * t[-1])) > 20  # what the last sample says
 
 
 def test_hysteresis_and_chatter() -> None:

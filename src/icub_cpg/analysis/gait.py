@@ -114,6 +114,19 @@ def phase_apart(phase: dict[str, float | None], a: str, b: str) -> float | None:
     return min(d, 1.0 - d)
 
 
+def cycle_heading(h: np.ndarray, n: int) -> float:
+    """The heading (rad) at the end of an unwrapped heading series ``h`` with its within-cycle
+    swing removed: the mean over the last cycle of ``n`` samples, moved forward by half a
+    cycle at the rate between the last two cycles' means (exact for a steady turn plus any
+    swing of period ``n``).  Falls back to the last sample with fewer than ``2 n`` samples or
+    ``n < 2``."""
+    h = np.asarray(h, float)
+    if n < 2 or len(h) < 2 * n:
+        return float(h[-1])
+    last, prev = float(np.mean(h[-n:])), float(np.mean(h[-2 * n : -n]))
+    return last + 0.5 * (last - prev) * (n - 1) / n
+
+
 @dataclass(frozen=True)
 class GaitSummary:
     """What ``icub-cpg crawl --json`` reports about a run."""
@@ -147,10 +160,14 @@ def summarize(
 
     Distance is measured along the initial heading over the whole run; speed over the run
     after the first ``skip_s`` seconds (start-up); timing from the touch signals after it.
+    The heading change is taken from the heading at rest (the first sample) to the heading
+    at the end averaged over whole gait cycles (:func:`cycle_heading`): the root link yaws
+    back and forth by +-25 deg within every cycle of the crawl, so a single sample at the
+    end says little about where the robot is heading.
     """
     t = np.asarray(t, float)
     dt = t[1] - t[0]
-    h = base_heading(base_quat)
+    h = np.unwrap(base_heading(base_quat))
     h0 = h[0]
     d = base_pos[-1, :2] - base_pos[0, :2]
     fwd = np.array([math.cos(h0), math.sin(h0)])
@@ -158,9 +175,6 @@ def summarize(
     k0 = min(round(skip_s / dt), len(t) - 2)
     d_run = (base_pos[-1, :2] - base_pos[k0, :2]) @ fwd
     speed = float(d_run / (t[-1] - t[k0])) if t[-1] > t[k0] else math.nan
-    turn = float(np.unwrap(h)[-1] - h0)
-    path = float(np.sum(np.linalg.norm(np.diff(base_pos[k0:, :2], axis=0), axis=1)))
-    radius = abs(path / (np.unwrap(h)[-1] - np.unwrap(h)[k0])) if abs(turn) > 0.2 else math.inf
 
     stance = np.zeros(touch.shape, bool)
     gaits = {}
@@ -172,6 +186,18 @@ def summarize(
     cycle = float(np.median(np.diff(ref))) if len(ref) >= 2 else math.nan
     phase = {limb: lag_cycles(g.touchdowns, ref) for limb, g in gaits.items()}
     phase["left_leg"] = 0.0 if len(ref) else math.nan
+    n = round(cycle / dt) if cycle == cycle else 0
+    turn = cycle_heading(h, n) - h0
+    if abs(turn) > 0.2:
+        # heading swept and path length between the midpoints of the first and last cycles
+        # after the start-up (both windows one cycle long, so their offsets cancel)
+        m = max(n, 1)
+        a, b = k0 + m // 2, len(t) - 1 - m // 2
+        swept = np.mean(h[len(t) - m :]) - np.mean(h[k0 : k0 + m])
+        path = float(np.sum(np.linalg.norm(np.diff(base_pos[a : b + 1, :2], axis=0), axis=1)))
+        radius = abs(path / swept) if b > a and swept != 0 else math.inf
+    else:
+        radius = math.inf
     # hands swing first: lift-off of each hand before that of its diagonal knee
     leads = []
     for hand, knee in (("left_arm", "right_leg"), ("right_arm", "left_leg")):
