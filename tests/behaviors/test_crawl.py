@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from icub_cpg.behaviors.crawl import CrawlParams, heading
+from icub_cpg.behaviors.crawl import Crawler, CrawlParams, heading
 from icub_cpg.cli.crawl import crawl_once, summary
 from icub_cpg.cli.main import main
 from icub_cpg.sim.worlds import Slope
@@ -29,6 +29,54 @@ def test_default_crawl_moves_forward_without_falling(default_run: dict) -> None:
         assert duty >= 0.5, limb  # walking trot: stance at least half the cycle
     d = CrawlParams()
     assert default_run["cycle_s"] == pytest.approx(d.stance_s + d.swing_s, rel=0.15)
+
+
+def test_default_crawl_holds_its_heading_for_60_s() -> None:
+    # the issue's target on the default seed: no fall, >= 0.05 m/s, heading within +-10 deg
+    # (averaged over the last gait cycle); without the heading hold it drifts right
+    held = summary(crawl_once(CrawlParams(), 60.0, seed=0)[0])
+    free = summary(crawl_once(CrawlParams(heading_gain=0.0), 60.0, seed=0)[0])
+    assert held["fell"] is False and held["speed_mps"] >= 0.05
+    assert abs(held["heading_change_deg"]) <= 10.0
+    assert free["heading_change_deg"] < -20.0
+
+
+def _yawed(quat: np.ndarray, angle: float) -> np.ndarray:
+    """``quat`` (w, x, y, z) turned by ``angle`` about the world's vertical."""
+    c, s = math.cos(angle / 2), math.sin(angle / 2)
+    w, x, y, z = quat
+    return np.array([c * w - s * z, c * x - s * y, c * y + s * x, c * z + s * w])
+
+
+@pytest.mark.parametrize("fault", [False, True])
+def test_heading_hold_integrates_unless_a_pad_is_faulty(fault: bool) -> None:
+    from dataclasses import replace as dc_replace
+
+    from icub_cpg.sim.robot import SimRobot
+
+    robot = SimRobot(seed=0)
+    crawler = Crawler(CrawlParams())
+    r0 = robot.read()
+    crawler.start(robot, r0)
+    crawler._distrust = [False, False, fault, False]
+    p = crawler.params
+    err = math.radians(-5)  # the robot has turned 5 deg right: steer left
+    reading = dc_replace(r0, base_quat=_yawed(r0.base_quat, err))
+    assert heading(reading.base_quat) - heading(r0.base_quat) == pytest.approx(err)
+    turns = []
+    for _ in range(10000):  # 100 s of ticks with the error held
+        crawler._steer(reading)
+        turns.append(crawler._turn_now)
+    p_only = round(-p.heading_gain * err, 2)
+    assert turns[0] == pytest.approx(p_only, abs=0.011)
+    if fault:  # proportional only, within the gentler limit
+        assert turns[-1] == pytest.approx(min(p_only, p.heading_limit_fault), abs=0.011)
+    else:  # the integral grows until its own term reaches the limit
+        assert turns[-1] == pytest.approx(p.heading_limit, abs=0.011)
+        k = turns.index(turns[-1])
+        # the output reaches the limit when the integral term makes up the rest (~67 s)
+        expect_s = (p.heading_limit - p_only) * p.heading_integral_s / (p.heading_gain * -err)
+        assert k * 0.01 == pytest.approx(expect_s, rel=0.1)
 
 
 def test_feedback_climbs_the_slope_the_open_loop_slides_down() -> None:

@@ -119,22 +119,23 @@ class CrawlParams:
     heading_gain: float = 0.524
     """With ``turn = 0``: turn input per rad of heading error (heading hold); 0 disables.
     The gait drifts right by itself: without the hold the heading changed by -34 to -100 deg
-    in 60 s (seeds 4-7); with the proportional hold alone (no average, no integral, limit
-    0.131) by -8 to -31 deg on seeds 0-7, 1 of 8 within 10 deg; with the defaults (average,
-    integral 15 s, limit 0.3) 11 of 12 seeds 0-11 end within 10 deg, the twelfth at +11.0
-    (``experiments/heading_hold.py``, heading averaged over the last gait cycle)."""
-    heading_limit: float = 0.3
+    in 60 s (seeds 4-7).  A proportional hold alone (limit 0.131) left -8 to -31 deg after
+    60 s on seeds 0-7 (2 of 8 within 10 deg); with the integral and the limits below, 11 of
+    12 seeds 0-11 end within 10 deg (the twelfth at +13.7), with the diagonals within 0.1
+    cycle in 10 of 12 (``experiments/heading_hold.py``; heading change averaged over the
+    last gait cycle, see :func:`~icub_cpg.analysis.gait.summarize`)."""
+    heading_integral_s: float = 15.0
+    """Integral time (s) of the heading hold (0: proportional only).  The integral learns the
+    input that cancels the gait's steady drift, which a proportional hold meets only with a
+    standing error; the integral term alone is held within ``heading_limit``."""
+    heading_limit: float = 0.25
     """Largest turn input (rad) the heading loop may use.  It must exceed the input that
     cancels the gait's own drift (about 0.13, from constant-turn runs)."""
-    heading_average: bool = True
-    """True: the hold acts on the heading error averaged over the last gait cycle (stance +
-    swing at the start of the crawl), which removes the root link's +-25 deg swing within
-    each cycle.  Averaging alone, without the integral, made the drift worse (-16 to -38 deg,
-    seeds 0-3): the averaged error is small, so the proportional output is too."""
-    heading_integral_s: float = 15.0
-    """Integral time (s) of the heading hold (0: proportional only): the integral learns the
-    input that cancels the gait's steady drift, which a proportional hold meets only with a
-    standing heading error.  It stops growing while the output is at its limit."""
+    heading_limit_fault: float = 0.131
+    """The limit while a touch pad is distrusted (a sensor fault), when the hold also drops
+    its integral.  With one limb running open loop, harder steering tipped the robot over:
+    the integral hold at 0.25 fell in 3 of 8 ``--touch-fault`` runs (30 s, each limb, seeds
+    0-1), the proportional hold at 0.131 in none."""
     heading_restart: bool = False
     """True: each heading correction is a new discrete movement of the torso roll (Eq 3's go
     command restarts, so corrections lag); False: the goal moves without a restart."""
@@ -176,6 +177,7 @@ class CrawlParams:
         _check("heading_gain", self.heading_gain, 0.0, 5.0)
         _check("heading_limit", self.heading_limit, 0.0, 0.5)
         _check("heading_integral_s", self.heading_integral_s, 0.0, 600.0)
+        _check("heading_limit_fault", self.heading_limit_fault, 0.0, 0.5)
         _check("contact_on_n", self.contact_on_n, 0.1, 500.0)
         _check("contact_off_n", self.contact_off_n, 0.0, self.contact_on_n)
 
@@ -237,10 +239,6 @@ class Crawler:
         self.faulty_at_start: list[str] = []
         self._heading0 = heading(reading.base_quat) if reading.base_quat is not None else None
         self._err_int = 0.0  # time integral of the heading error (rad s)
-        self._err_ring = np.zeros(max(1, round((self.params.stance_s + self.params.swing_s)
-                                               / self.control_dt)))  # fmt: skip
-        self._err_k = 0
-        self._err_sum = 0.0
         self._ramp = 0.0 if self.params.ramp_s > 0 else 1.0
         self._apply(self.params, 0.0)  # a commanded turn is eased in by _steer
         # start in trot on a small orbit (10 % of the amplitude, so the output barely moves):
@@ -353,21 +351,16 @@ class Crawler:
         if p.turn == 0.0 and p.heading_gain > 0 and self._heading0 is not None:
             err = heading(reading.base_quat) - self._heading0
             err = (err + math.pi) % (2 * math.pi) - math.pi
-            if p.heading_average:
-                ring, k = self._err_ring, self._err_k % len(self._err_ring)
-                self._err_sum += err - ring[k]
-                ring[k] = err
-                self._err_k += 1
-                err = self._err_sum / min(self._err_k, len(ring))
+            fault = any(self._distrust)
+            limit = p.heading_limit_fault if fault else p.heading_limit
             u = -p.heading_gain * err
-            if p.heading_integral_s > 0:
-                # anti-windup: the integral grows only while the output is within its limit,
-                # or when the error shrinks it
-                u_int = -p.heading_gain * self._err_int / p.heading_integral_s
-                if abs(u + u_int) < p.heading_limit or err * self._err_int < 0:
-                    self._err_int += err * self.control_dt
-                u -= p.heading_gain * self._err_int / p.heading_integral_s
-            turn = min(max(u, -p.heading_limit), p.heading_limit)
+            if p.heading_integral_s > 0 and not fault:
+                # the integral term alone is held within the limit (anti-windup)
+                k_int = p.heading_gain / p.heading_integral_s
+                self._err_int += err * self.control_dt
+                self._err_int = min(max(self._err_int, -limit / k_int), limit / k_int)
+                u -= k_int * self._err_int
+            turn = min(max(u, -limit), limit)
             turn = round(turn, 2)  # re-send only on a 0.01 rad change
         if ramp != self._ramp:
             self._ramp = ramp
