@@ -142,16 +142,14 @@ class CrawlParams:
     swing_end_stop: bool = True
     """Eq 16's swing-to-stance stop: a limb not yet down at the end of swing waits.  It costs
     speed on the flat and pays on the slope: without it (10 seeds, 20 s) the flat distance
-    rose from 1.93 to 2.00 m, but on the 8 deg slope the climb fell from 0.73 to 0.63 m and
-    1 of 10 runs fell (``experiments/feedback_rules.py``)."""
+    rose from 1.78 to 1.86 m, but the 8 deg climb fell from 0.59 to 0.49 m and 1 of 10 runs
+    fell (``experiments/feedback_rules.py``)."""
     fast_force: float = 200.0
     """``F`` of Eq 16's fast transition (``u = -sign(z) F``): how hard a touch event pushes
-    the oscillator into the next phase.  A softer push is faster and climbs better, but the
-    robot then turns right: with 70 (10 seeds, 20 s; ``experiments/feedback_rules.py``) the
-    flat distance rose from 1.93 to 2.45 m, after a 3 N s push from 1.92 to 2.44 m (open
-    loop: 2.23 and 2.22), the 8 deg climb from 0.73 to 0.78 m; but the 60 s heading ended at
-    -18 to -25 deg on seeds 0-3 (``experiments/heading_hold.py``), and ``turn = +0.3`` then
-    barely turned left (+0.7 and +29 deg in 30 s)."""
+    the oscillator into the next phase.  Softer is faster on the flat and climbs worse: with
+    70 (10 seeds, 20 s; ``experiments/feedback_rules.py``) the flat distance rose from 1.78
+    to 2.08 m and after a 3 N s push from 1.76 to 2.08 m (open loop: 2.32 and 2.30), but the
+    8 deg climb fell from 0.59 to 0.45 m."""
     max_stop_s: float = 0.4
     """Longest an Eq 16 stop may hold a limb (s)."""
     contact_on_n: float = 10.0
