@@ -76,8 +76,11 @@ class SafeRobot:
 
     def filter(self, targets: np.ndarray) -> np.ndarray:
         """The command that would reach the robot for ``targets`` now (updates the report)."""
-        t = np.asarray(targets, dtype=float) if _numeric(targets) else None
-        if t is None or t.shape != self._last.shape or not np.all(np.isfinite(t)):
+        try:
+            t = np.asarray(targets, dtype=float)
+        except (TypeError, ValueError):
+            t = None
+        if t is None or t.shape != self._last.shape or not np.isfinite(t).all():
             self.report.refused += 1
             return self._last.copy()
         c = np.clip(t, self.lower, self.upper)
@@ -98,11 +101,3 @@ class SafeRobot:
     def advance(self, dt: float) -> None:
         self.robot.advance(dt)
         self._elapsed += dt
-
-
-def _numeric(x: object) -> bool:
-    try:
-        np.asarray(x, dtype=float)
-    except (TypeError, ValueError):
-        return False
-    return True

@@ -528,25 +528,28 @@ class TouchReader:
             self.segment_limb[model.geom_bodyid == model.body(body).id] = k
         root = model.body("root_link").id
         self.is_robot = model.body_rootid[model.geom_bodyid] == root
+        self._limb_of = self.segment_limb.tolist()  # plain lists: a handful of contacts per
+        self._robot = self.is_robot.tolist()  # step, where numpy's per-call cost dominates
         if model.opt.cone != mujoco.mjtCone.mjCONE_ELLIPTIC:
             raise ValueError("TouchReader needs the elliptic friction cone")
 
     def __call__(self, data: mujoco.MjData) -> np.ndarray:
         """Shape (4,), LIMBS order."""
-        out = np.zeros(4)
+        out = [0.0, 0.0, 0.0, 0.0]
         if data.ncon == 0:
-            return out
-        geom = data.contact.geom
-        adr = data.contact.efc_address
-        limb = self.segment_limb[geom]
-        robot = self.is_robot[geom]
-        side0 = (limb[:, 0] >= 0) & ~robot[:, 1]
-        side1 = (limb[:, 1] >= 0) & ~robot[:, 0]
-        idx = np.where(side0, limb[:, 0], np.where(side1, limb[:, 1], -1))
-        ok = (idx >= 0) & (adr >= 0)
-        # with elliptic cones the first constraint row of a contact is its normal force
-        np.add.at(out, idx[ok], data.efc_force[adr[ok]])
-        return out
+            return np.array(out)
+        limb_of, robot, force = self._limb_of, self._robot, data.efc_force
+        for (g0, g1), adr in zip(data.contact.geom.tolist(), data.contact.efc_address.tolist(),
+                                 strict=True):  # fmt: skip
+            if limb_of[g0] >= 0 and not robot[g1]:
+                k = limb_of[g0]
+            elif limb_of[g1] >= 0 and not robot[g0]:
+                k = limb_of[g1]
+            else:
+                continue
+            if adr >= 0:  # with elliptic cones a contact's first row is its normal force
+                out[k] += force[adr]
+        return np.array(out)
 
 
 @dataclass(frozen=True)

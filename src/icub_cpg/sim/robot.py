@@ -398,15 +398,16 @@ class SimRobot:
         if d.ncon == 0:
             return False
         watched = self._watch_default if not allow else self._watched(allow)
-        geom = d.contact.geom
-        on_floor = (geom[:, 0] == self._floor) | (geom[:, 1] == self._floor)
-        other = np.where(geom[:, 0] == self._floor, geom[:, 1], geom[:, 0])
-        return bool(np.any(on_floor & watched[other]))
+        floor = self._floor
+        for g0, g1 in d.contact.geom.tolist():  # a handful of contacts: a loop is cheapest
+            if (g0 == floor and watched[g1]) or (g1 == floor and watched[g0]):
+                return True
+        return False
 
-    def _watched(self, allow: Sequence[str]) -> np.ndarray:
+    def _watched(self, allow: Sequence[str]) -> list[bool]:
         m = self.model
         bodies = (self._torso_ids | self._head_ids) - {m.body(b).id for b in allow}
-        return np.isin(m.geom_bodyid, list(bodies))
+        return np.isin(m.geom_bodyid, list(bodies)).tolist()
 
     def torso_height(self) -> float:
         """Height (m) of the root link above the floor, along the floor's normal."""
