@@ -120,10 +120,10 @@ class CrawlParams:
     """With ``turn = 0``: turn input per rad of heading error (heading hold); 0 disables.
     The gait drifts right by itself: without the hold the heading changed by -34 to -100 deg
     in 60 s (seeds 4-7).  A proportional hold alone (limit 0.131) left -8 to -31 deg after
-    60 s on seeds 0-7 (2 of 8 within 10 deg); with the integral and the limits below, 11 of
-    12 seeds 0-11 end within 10 deg (the twelfth at +13.7), with the diagonals within 0.1
-    cycle in 10 of 12 (``experiments/heading_hold.py``; heading change averaged over the
-    last gait cycle, see :func:`~icub_cpg.analysis.gait.summarize`)."""
+    60 s on seeds 0-7 (2 of 8 within 10 deg); with the integral and the limits below, all
+    12 seeds 0-11 end within 10 deg (-4.2 to +9.3), with the diagonals within 0.1 cycle in
+    9 of 12 (``experiments/heading_hold.py``; heading change averaged over the last gait
+    cycle, see :func:`~icub_cpg.analysis.gait.summarize`)."""
     heading_integral_s: float = 15.0
     """Integral time (s) of the heading hold (0: proportional only).  The integral learns the
     input that cancels the gait's steady drift, which a proportional hold meets only with a
@@ -135,23 +135,28 @@ class CrawlParams:
     """The limit while a touch pad is distrusted (a sensor fault), when the hold also drops
     its integral.  With one limb running open loop, harder steering tipped the robot over:
     the integral hold at 0.25 fell in 3 of 8 ``--touch-fault`` runs (30 s, each limb, seeds
-    0-1), the proportional hold at 0.131 in none."""
+    0-1; measured with ``max_stop_s`` 0.4), the proportional hold at 0.131 in none."""
     heading_restart: bool = False
     """True: each heading correction is a new discrete movement of the torso roll (Eq 3's go
     command restarts, so corrections lag); False: the goal moves without a restart."""
     swing_end_stop: bool = True
-    """Eq 16's swing-to-stance stop: a limb not yet down at the end of swing waits.  It costs
-    speed on the flat and pays on the slope: without it (10 seeds, 20 s) the flat distance
-    rose from 1.78 to 1.86 m, but the 8 deg climb fell from 0.59 to 0.49 m and 1 of 10 runs
-    fell (``experiments/feedback_rules.py``)."""
+    """Eq 16's swing-to-stance stop: a limb not yet down at the end of swing waits.  Without
+    it (10 seeds, 20 s; ``experiments/feedback_rules.py``) the flat distance rose from 1.95
+    to 2.06 m and the 8 deg climb from 0.40 to 0.43 m, but 1 of the 10 slope runs fell."""
     fast_force: float = 200.0
     """``F`` of Eq 16's fast transition (``u = -sign(z) F``): how hard a touch event pushes
-    the oscillator into the next phase.  Softer is faster on the flat and climbs worse: with
-    70 (10 seeds, 20 s; ``experiments/feedback_rules.py``) the flat distance rose from 1.78
-    to 2.08 m and after a 3 N s push from 1.76 to 2.08 m (open loop: 2.32 and 2.30), but the
-    8 deg climb fell from 0.59 to 0.45 m."""
-    max_stop_s: float = 0.4
-    """Longest an Eq 16 stop may hold a limb (s)."""
+    the oscillator into the next phase.  With 70 (10 seeds, 20 s;
+    ``experiments/feedback_rules.py``) the flat distance rose from 1.95 to 2.16 m, after a
+    3 N s push from 1.92 to 2.13 m (open loop: 2.32 and 2.30), the 8 deg climb from 0.40 to
+    0.56 m; but the diagonals drifted 0.16-0.23 cycle apart (60 s, seeds 0-11) and
+    ``turn = +0.3`` turned right (-24 and -0.8 deg in 30 s, seeds 0-1)."""
+    max_stop_s: float = 0.15
+    """Longest an Eq 16 stop may hold a limb (s).  Longer waits stretch the stances they hold,
+    and the touch-measured stance follows the command less: with 0.4 the speed
+    sweep's Pearson r (speed vs touch-measured stance, seeds 0-3) was -0.85, with 0.15 it is
+    -0.91.  The price is the climb: on the 8 deg slope (10 seeds, 20 s) 0.59 m with 0.4,
+    0.40 m with 0.15 (open loop: -0.74 m); almost all of it is the end-of-swing wait (that
+    wait alone at 0.4 climbed 0.59 m, but one flat run of 10 fell and r was -0.88)."""
     contact_on_n: float = 10.0
     """Pad force (N) above which a limb is on the ground."""
     contact_off_n: float = 5.0
