@@ -14,7 +14,7 @@ import numpy as np
 
 from icub_cpg.analysis.gait import phase_apart
 from icub_cpg.analysis.gait_plots import infant_stats
-from icub_cpg.cli.crawl import INFANT_STANCES, SWEEP_RAMP_S, run_many
+from icub_cpg.cli.crawl import INFANT_STANCES, SWEEP_RAMP_S, SWEEP_SEEDS, run_many
 
 OUT = Path(__file__).resolve().parent.parent / "docs" / "results"
 SEEDS10 = tuple(range(10))
@@ -59,7 +59,7 @@ def main() -> None:
         for s in (0, 1):
             add(f"fault_{limb}", {}, s, 30.0, fault=limb)
     for st in INFANT_STANCES:
-        for s in (0, 1):
+        for s in SWEEP_SEEDS:
             add(f"speed_{st}", {"stance_s": st, "ramp_s": SWEEP_RAMP_S}, s, 20.0)
     results = run_many(jobs, label="crawl report")
     by: dict[str, list[dict]] = {}

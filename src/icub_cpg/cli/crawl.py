@@ -248,12 +248,16 @@ def run_many(
 
 INFANT_STANCES = (0.8, 0.904, 1.0, 1.1, 1.2)
 """Stance durations (s) of the speed sweep behind the infant-features figure."""
+SWEEP_SEEDS = (0, 1, 2, 3)
+"""Seeds of each stance setting in the sweep (20 runs in all)."""
 SWEEP_RAMP_S = 3.0
 """The sweep's crawls grow their step over 3 s (``CrawlParams.ramp_s``): started at full
 amplitude, the 0.8 s stance fell at ~2 s."""
 
 
-def speed_sweep(seeds: tuple[int, ...] = (0, 1), duration: float = 20.0) -> list[dict[str, Any]]:
+def speed_sweep(
+    seeds: tuple[int, ...] = SWEEP_SEEDS, duration: float = 20.0
+) -> list[dict[str, Any]]:
     """Crawls at several stance durations with the swing duration held (infant features)."""
     jobs = [
         ({"stance_s": s, "ramp_s": SWEEP_RAMP_S}, seed, duration, 0.0, None, 0.0)

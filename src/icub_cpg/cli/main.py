@@ -57,7 +57,7 @@ def cmd_figure(args: argparse.Namespace) -> int:
     if args.name in SIM_FIGURES:
         from icub_cpg.cli.crawl import infant_features_figure
 
-        print("running the crawl speed sweep (10 simulated runs) ...", file=sys.stderr)
+        print("running the crawl speed sweep (20 simulated runs) ...", file=sys.stderr)
         fig = infant_features_figure()
     else:
         fig = FIGURES[args.name]()
