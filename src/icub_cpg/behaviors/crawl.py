@@ -148,7 +148,8 @@ class CrawlParams:
     the oscillator into the next phase.  With 70 (10 seeds, 20 s;
     ``experiments/feedback_rules.py``) the flat distance rose from 1.95 to 2.16 m, after a
     3 N s push from 1.92 to 2.13 m (open loop: 2.32 and 2.30), the 8 deg climb from 0.40 to
-    0.56 m; but the diagonals drifted 0.16-0.23 cycle apart (60 s, seeds 0-11) and
+    0.56 m; but the diagonals drifted 0.10-0.23 cycle apart, beyond 0.1 on 11 of the 12
+    seeds (60 s, seeds 0-11), and
     ``turn = +0.3`` turned right (-24 and -0.8 deg in 30 s, seeds 0-1)."""
     max_stop_s: float = 0.15
     """Longest an Eq 16 stop may hold a limb (s).  Longer waits stretch the stances they hold,
