@@ -49,8 +49,6 @@ _TORSO_ROLL = CRAWL_DOFS.index("torso_roll")
 SIGN = np.ones(len(CRAWL_DOFS))
 SIGN[[8, 12]] = -1.0  # hip pitch = -x: swing (x decreasing) moves the knee forward
 _OTHER_PAIR = {0: (1, 2), 1: (0, 3), 2: (0, 3), 3: (1, 2)}  # limbs of the other diagonal pair
-_PAIR_A = np.array([a for a, _ in _OTHER_PAIR.values()])
-_PAIR_B = np.array([b for _, b in _OTHER_PAIR.values()])
 
 
 TURN_START_S = 3.0  # a commanded turn starts this long after crawling starts ...
@@ -205,9 +203,7 @@ class Crawler:
         self._was_stance = [False] * 4
         self._lifted = [False] * 4  # has left the ground during this swing
         self._landed = [False] * 4  # has been on the ground during this stance
-        self._amp_list = [0.0] * 4
-        self._lift_for: CrawlParams | None = None
-        self._lift = np.zeros(6)
+        self._amp = [0.0] * 4  # pitch amplitudes now
         self.shoulder_ratio = 0.64
         self.log: dict[str, list] = {"t": [], "x": [], "z": [], "mode": [], "contact": []}
         self._t0: float | None = None
@@ -247,7 +243,7 @@ class Crawler:
         self._apply(self.params, 0.0)  # a commanded turn is eased in by _steer
         # start in trot on a small orbit (10 % of the amplitude, so the output barely moves):
         # left arm / right leg entering swing, the other diagonal pair entering stance
-        amp = np.sqrt(np.maximum(mp.get("mu")[list(PITCH)], 0.0))
+        amp = self._amp  # set by _apply
         for limb, i in enumerate(PITCH):
             ph = 2 * math.pi * (0.0, 0.5, 0.5, 0.0)[limb]
             st["x"][i] = st["y"][i] + 0.1 * amp[limb] * math.cos(ph)
@@ -298,16 +294,12 @@ class Crawler:
         mu[_PS] = np.where(amps > 1e-4, amps * amps, -1.0)
         # Eq 15 weights from the lift wanted at mid-swing: arms lift shoulder roll and elbow
         # with their shoulder pitch, legs the hip roll with their hip pitch
-        if self._lift_for is not p:
-            self._lift = np.array([p.lift_shoulder_roll, p.lift_elbow] * 2 + [p.lift_hip_roll] * 2)
-            self._lift_for = p
-        lift = self._lift
+        lift = np.array([p.lift_shoulder_roll, p.lift_elbow] * 2 + [p.lift_hip_roll] * 2)
         gain = np.zeros(n)
         gain[_SLAVE_DOF] = lift / np.maximum(amps, 1e-3)[_SLAVE_LIMB]
         goal = self._goal0.copy()
         goal[_TORSO_ROLL] += p.turn_roll_gain * turn
-        self._amp = np.sqrt(np.maximum(mu[_PS], 0.0))
-        self._amp_list = self._amp.tolist()
+        self._amp = np.sqrt(np.maximum(mu[_PS], 0.0)).tolist()
         if steer:
             self.mp.set(mu=mu, slave_gain=gain, goal=goal, restart=restart)
             return
@@ -404,7 +396,7 @@ class Crawler:
                 m = eq16_mode(phase, b, support, touchdown, lost,
                               stop_at_swing_end=p.swing_end_stop)  # fmt: skip
                 # feedback shapes a rhythm on its limit cycle; it must not stop one starting
-                if math.hypot(x_rel[i], z[i]) < 0.7 * self._amp_list[i] or self._distrust[i]:
+                if math.hypot(x_rel[i], z[i]) < 0.7 * self._amp[i] or self._distrust[i]:
                     m = NONE  # (and a faulty pad's limb runs open loop)
                 held = self._stop_time[i] + dt if m == STOP else 0.0
                 self._stop_time[i] = held
