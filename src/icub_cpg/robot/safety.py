@@ -83,12 +83,14 @@ class SafeRobot:
         if t is None or t.shape != self._last.shape or not np.isfinite(t).all():
             self.report.refused += 1
             return self._last.copy()
-        c = np.clip(t, self.lower, self.upper)
-        if np.any(c != t):
+        # minimum/maximum instead of np.clip: the same values (the bounds are ordered and t
+        # is finite) at a third of the per-call cost, called every control tick
+        c = np.minimum(np.maximum(t, self.lower), self.upper)
+        if (c != t).any():
             self.report.clamped += 1
         step = self.vmax * self._elapsed
-        r = np.clip(c, self._last - step, self._last + step)
-        if np.any(r != c):
+        r = np.minimum(np.maximum(c, self._last - step), self._last + step)
+        if (r != c).any():
             self.report.rate_limited += 1
         return r
 
