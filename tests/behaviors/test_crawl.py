@@ -118,6 +118,7 @@ FIELDS = {
     "turn": (-0.5, 0.5),
     "coupling": (0.0, 3.0),
     "fast_force": (0.0, 2000.0),
+    "touchdown_from": (0.0, 0.5),
 }
 
 

@@ -42,23 +42,35 @@ def test_modes_follow_the_seed_policies() -> None:
     assert modes.tolist() == [STOP, NONE, FAST, FAST, STOP, FAST, NONE, NONE]
 
 
+def test_late_swing_start_moves_the_touchdown_zone() -> None:
+    """With ``late_swing`` 0.35 a touchdown at phase 0.3 no longer ends the swing; at 0.4 it
+    still does, and the end-of-swing zone is unchanged."""
+    ph = np.array([0.3, 0.34, 0.36, 0.4, 0.47])
+    x, z = _at(ph)
+    assert zone(x, z, late_swing=0.35).tolist() == [MID, MID, LATE_SWING, LATE_SWING, END_OF_SWING]
+    on = np.ones(len(ph), bool)
+    assert eq16_modes(x, z, on, on, late_swing=0.35).tolist() == [NONE, NONE, FAST, FAST, FAST]
+
+
 def test_zone_width_is_checked() -> None:
     with pytest.raises(ValueError, match=r"^width:"):
         zone(*_at(0.1), width=0.3)
+    with pytest.raises(ValueError, match=r"^late_swing:"):
+        zone(*_at(0.1), late_swing=0.6)
 
 
 def test_scalar_mode_equals_the_array_form() -> None:
     """The per-limb form the crawler calls every tick applies the same rules, including at the
     zone edges and with the swing-end stop switched off."""
     rng = np.random.default_rng(7)
-    edges = np.array([0.0, 0.25, 0.45, 0.5, 0.95, 0.999])
+    edges = np.array([0.0, 0.25, 0.35, 0.45, 0.5, 0.95, 0.999])
     ph = np.concatenate([rng.random(3000), np.repeat(edges, 40)])
     x, z = _at(ph)
     flags = rng.random((4, len(ph))) < 0.5
-    for stop in (True, False):
+    for stop, late in ((True, 0.25), (False, 0.25), (True, 0.35)):
         ref = eq16_modes(x, z, flags[0], flags[1], stop_at_swing_end=stop,
-                         touchdown=flags[2], lost=flags[3])  # fmt: skip
-        got = [eq16_mode(p, *f, stop_at_swing_end=stop)
+                         touchdown=flags[2], lost=flags[3], late_swing=late)  # fmt: skip
+        got = [eq16_mode(p, *f, stop_at_swing_end=stop, late_swing=late)
                for p, f in zip(phase_of(x, z), flags.T, strict=True)]  # fmt: skip
         assert np.array_equal(got, ref)
         assert set(np.unique(ref)) == {NONE, FAST, STOP}

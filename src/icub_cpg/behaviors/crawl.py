@@ -149,6 +149,17 @@ class CrawlParams:
     0.56 m; but the diagonals drifted 0.10-0.23 cycle apart, beyond 0.1 on 11 of the 12
     seeds (60 s, seeds 0-11), and
     ``turn = +0.3`` turned right (-24 and -0.8 deg in 30 s, seeds 0-1)."""
+    touchdown_from: float = 0.25
+    """Phase (cycles; swing is [0, 0.5)) from which a touchdown ends the swing at once (Eq 16
+    fast transition into stance).  The fast transition pushes ``z`` across zero at the
+    current ``x``; at mid-swing ``x - y`` is near 0, so it leaves the oscillator near its
+    centre.  The knees, barely lifted, "touch down" right at 0.25-0.29 in about half their
+    swings, which shrinks the leg rhythm to 4-25 % of its amplitude each time (seeds 0-1,
+    20 s).  With 0.3 (10 seeds, 20 s; ``experiments/feedback_rules.py``) the flat distance
+    rose from 1.95 to 2.51 m (open loop 2.32), the 8 deg climb from 0.40 to 0.85 m, a 3 N s
+    push from 1.92 to 2.49 m (open loop 2.30), no falls; but the diagonals moved 0.13-0.22
+    cycle apart in 11 of 12 seeds (60 s, ``experiments/heading_hold.py``): the collapses
+    were what kept the legs in step with the arms."""
     max_stop_s: float = 0.15
     """Longest an Eq 16 stop may hold a limb (s).  Longer waits stretch the stances they hold,
     and the touch-measured stance follows the command less: with 0.4 the speed
@@ -174,6 +185,7 @@ class CrawlParams:
         _check("turn_ratio_gain", self.turn_ratio_gain, -1.9, 1.9)
         _check("turn_roll_gain", self.turn_roll_gain, -2.0, 2.0)
         _check("max_stop_s", self.max_stop_s, 0.0, 5.0)
+        _check("touchdown_from", self.touchdown_from, 0.0, 0.5)
         _check("fast_force", self.fast_force, 0.0, 2000.0)
         _check("ramp_s", self.ramp_s, 0.0, 30.0)
         _check("heading_gain", self.heading_gain, 0.0, 5.0)
@@ -394,7 +406,8 @@ class Crawler:
                 support = believed[ja] and believed[jb]
                 touchdown, lost = b and self._lifted[i], not b and self._landed[i]
                 m = eq16_mode(phase, b, support, touchdown, lost,
-                              stop_at_swing_end=p.swing_end_stop)  # fmt: skip
+                              stop_at_swing_end=p.swing_end_stop,
+                              late_swing=p.touchdown_from)  # fmt: skip
                 # feedback shapes a rhythm on its limit cycle; it must not stop one starting
                 if math.hypot(x_rel[i], z[i]) < 0.7 * self._amp[i] or self._distrust[i]:
                     m = NONE  # (and a faulty pad's limb runs open loop)
