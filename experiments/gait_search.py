@@ -8,7 +8,8 @@ then local ones (scale 0.03-0.06) scored on surviving every scenario, the 60 s h
 diagonal phase difference, turning the commanded way and speed.  Runs take ~2-8 s of wall time
 each on this 2-core machine (2 processes).
 
-    .venv/bin/python experiments/gait_search.py --candidates 100 --out search.jsonl [--scale 0.05]
+    .venv/bin/python experiments/gait_search.py --candidates 100 --out search.jsonl [--scale 0.05] \
+        [--base '{"touchdown_from": 0.3}']
 """
 
 from __future__ import annotations
@@ -25,6 +26,7 @@ PARAM_RANGES = {
     "lift_elbow": (0.3, 1.2), "lift_shoulder_roll": (0.0, 0.5), "lift_hip_roll": (-0.5, 0.0),
     "coupling": (0.6, 2.0), "arm_lead": (0.05, 0.3), "heading_gain": (0.3, 2.0),
     "heading_limit": (0.1, 0.3), "turn_ratio_gain": (-1.2, 0.0), "turn_roll_gain": (-1.0, 0.0),
+    "touchdown_from": (0.25, 0.4),
 }  # fmt: skip
 POSTURE_RANGES = {
     "torso_pitch": (0.0, 0.3), "shoulder_pitch": (-1.0, -0.75), "shoulder_roll": (0.2, 0.55),
@@ -86,6 +88,7 @@ def main() -> None:
     ap.add_argument("--out", required=True, help="JSON lines, appended")
     ap.add_argument("--scale", type=float, default=0.05, help="step, as a fraction of each range")
     ap.add_argument("--seed", type=int, default=0, help="random seed of the search")
+    ap.add_argument("--base", default="{}", help="JSON CrawlParams changes to search around")
     args = ap.parse_args()
     from multiprocessing import get_context
 
@@ -94,7 +97,7 @@ def main() -> None:
     from icub_cpg.behaviors.crawl import CrawlParams
     from icub_cpg.robot.icub import POSTURES
 
-    base_kw = asdict(CrawlParams())
+    base_kw = asdict(CrawlParams(**json.loads(args.base)))
     base_posture = {k: POSTURES["all_fours"][k if k == "torso_pitch" else f"l_{k}"]
                     for k in POSTURE_RANGES}  # fmt: skip
     rs = random.Random(args.seed)

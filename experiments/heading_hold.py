@@ -3,7 +3,8 @@
 For each variant (a JSON object of ``CrawlParams`` changes; the defaults are always first),
 crawls 60 s straight ahead on seeds 0-3 (or ``--seeds``) and prints, per seed, the heading
 change at the end (``heading_change_deg``) and the largest heading excursion during the run
-(deg), both with the root link's swing within each gait cycle averaged out, and the speed.
+(deg), both with the root link's swing within each gait cycle averaged out, how far apart
+(cycles) the limbs of the less synchronous diagonal pair touch down, and the speed.
 
     .venv/bin/python experiments/heading_hold.py '{"heading_limit": 0.25}' '{"heading_limit": 0.4}'
     .venv/bin/python experiments/heading_hold.py '{"heading_gain": 0}' --seeds 4 5 6 7
@@ -19,7 +20,8 @@ from typing import Any
 import numpy as np
 
 
-def _run(job: tuple[dict[str, Any], int]) -> tuple[float, float, float, bool]:
+def _run(job: tuple[dict[str, Any], int]) -> tuple[float, float, float, bool, float]:
+    from icub_cpg.analysis.gait import phase_apart
     from icub_cpg.behaviors.crawl import CrawlParams
     from icub_cpg.cli.crawl import crawl_once, summary
     from icub_cpg.robot.icub import base_heading
@@ -32,7 +34,10 @@ def _run(job: tuple[dict[str, Any], int]) -> tuple[float, float, float, bool]:
     # the root link yaws +-25 deg within every cycle: average that out over one cycle
     n = max(1, round((s["cycle_s"] or 1.0) / 0.01))
     smooth = np.convolve(h, np.ones(n) / n, mode="valid")
-    return s["heading_change_deg"], float(np.abs(smooth).max()), s["speed_mps"], s["fell"]
+    ph = s["phase"]
+    diag = [phase_apart(ph, "left_arm", "right_leg"), phase_apart(ph, "right_arm", "left_leg")]
+    worst = max((d for d in diag if d is not None), default=float("nan"))
+    return s["heading_change_deg"], float(np.abs(smooth).max()), s["speed_mps"], s["fell"], worst
 
 
 def main() -> None:
@@ -49,8 +54,9 @@ def main() -> None:
         rs = [next(res) for _ in seeds]
         ends = " ".join(f"{r[0]:+6.1f}" for r in rs)
         peaks = " ".join(f"{r[1]:4.0f}" for r in rs)
+        diags = " ".join(f"{r[4]:.2f}" for r in rs)
         speed, falls = np.mean([r[2] for r in rs]), sum(r[3] for r in rs)
-        print(f"{json.dumps(v):40s} end {ends} | largest {peaks} | "
+        print(f"{json.dumps(v):40s} end {ends} | largest {peaks} | diagonal {diags} | "
               f"speed {speed:.3f} m/s, falls {falls}")  # fmt: skip
 
 
