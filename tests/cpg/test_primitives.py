@@ -406,3 +406,47 @@ def test_zero_phase_bias_is_the_seed_coupling() -> None:
         mp.set(mu=0.04, omega=np.pi)
         mp.state["x"][:] = [0.1, -0.2, 0.05, 0.2]
     assert np.array_equal(a.run(3.0), b.run(3.0))
+
+
+@pytest.mark.parametrize("restart", [True, False])
+def test_set_dofs_equals_set_with_the_full_arrays(restart: bool) -> None:
+    """The manager's per-tick path changes the network exactly as set() does: amplitudes
+    (one rhythm switched on from rest), slave gains and a goal, with and without restart."""
+    rng = np.random.default_rng(5)
+    nets = []
+    for _ in range(2):
+        mp = MotorPrimitives(n=6, dt=0.01)
+        mp.set(mu=[0.04, 0.09, -1.0, 0.01, -1.0, -1.0], goal=0.1, slave_to=[-1, -1, -1, -1, 0, 1])
+        mp.run(0.37)
+        nets.append(mp)
+    a, b = nets
+    mu = a.get("mu")
+    mu[[0, 2, 3]] = rng.uniform(0.01, 0.1, 3)  # DoF 2 switches on from rest
+    gain = a.get("slave_gain")
+    gain[[4, 5]] = rng.uniform(-2, 2, 2)
+    goal = a.get("goal")
+    goal[1] += 0.05
+    a.set(mu=mu, slave_gain=gain, goal=goal, restart=restart)
+    b.set_dofs([0, 2, 3], mu=mu[[0, 2, 3]])
+    b.set_dofs([4, 5], slave_gain=gain[[4, 5]])
+    b.set_dofs([1], goal=[goal[1]], restart=restart)
+    assert np.array_equal(a._P, b._P)
+    assert np.array_equal(a._S, b._S)
+    assert b.state["z"][2] != 0.0  # the rhythm was seeded
+    assert np.array_equal(a.run(1.0), b.run(1.0))
+
+
+def test_set_dofs_rejects_bad_input_and_changes_nothing() -> None:
+    mp = MotorPrimitives(n=3)
+    before = mp._P.copy()
+    with pytest.raises(ValueError, match=r"^mu:"):
+        mp.set_dofs([0, 1], mu=[0.04, float("nan")])
+    with pytest.raises(ValueError, match=r"^goal:"):
+        mp.set_dofs([0, 1], goal=[0.1])
+    with pytest.raises(ValueError, match=r"^dofs:"):
+        mp.set_dofs([3], mu=[0.04])
+    with pytest.raises(ValueError, match=r"^omega:"):
+        mp.set_dofs([0], omega=[1.0])
+    with pytest.raises(ValueError, match=r"^set_dofs:"):
+        MotorPrimitives(n=3, batch=2).set_dofs([0], mu=[0.04])
+    assert np.array_equal(mp._P, before)

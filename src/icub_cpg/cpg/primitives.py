@@ -48,7 +48,7 @@ amplitude while held; 1000 holds it within 1 %, measured in the tests).
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -313,6 +313,51 @@ class MotorPrimitives:
                 self._P[:, _ROW[name], :] = arr
         if not _DERIVED_FROM.isdisjoint(staged):
             self._derive(staged)
+
+    _DOF_PARAMS = frozenset({"mu", "goal", "slave_gain"})
+
+    def set_dofs(
+        self, dofs: Sequence[int], *, restart: bool = True, **params: Sequence[float]
+    ) -> None:
+        """:meth:`set` for a few DoFs of an unbatched network, in plain Python: ``mu``,
+        ``goal`` and ``slave_gain`` only, each a sequence with one value per entry of
+        ``dofs``; the other DoFs keep their values.  Same effect as :meth:`set` with the full
+        arrays (tested equal), at a fraction of its cost for a manager that retunes a handful
+        of entries every control tick.  Validated before anything changes."""
+        if self.batched:
+            raise ValueError("set_dofs: only for an unbatched network (use set)")
+        idx = [int(i) for i in dofs]
+        if any(not 0 <= i < self.n for i in idx):
+            raise ValueError(f"dofs: expected indices in [0, {self.n}), got {list(dofs)!r}")
+        staged: dict[str, list[float]] = {}
+        for name, values in params.items():
+            if name not in self._DOF_PARAMS:
+                raise ValueError(f"{name}: set_dofs takes only mu, goal and slave_gain")
+            vals = [float(v) for v in values]
+            if len(vals) != len(idx):
+                raise ValueError(
+                    f"{name}: expected {len(idx)} values (one per DoF), got {len(vals)}"
+                )
+            if not all(math.isfinite(v) for v in vals):
+                raise ValueError(f"{name}: values must be finite (got NaN or infinity)")
+            staged[name] = vals
+        P, S = self._P[0], self._S[0]
+        for name, vals in staged.items():
+            for i, v in zip(idx, vals, strict=True):
+                if name == "mu":
+                    if P[K.MU, i] <= 0.0 < v:  # _seed_rhythm, one DoF
+                        r2 = (S[K.X, i] - S[K.Y, i]) ** 2 + S[K.Z, i] ** 2
+                        if r2 < SEED**2 * v:
+                            S[K.Z, i] = SEED * math.sqrt(v)
+                    P[K.MU, i] = v
+                    P[K.AMP, i] = math.sqrt(max(v, 0.0))  # _derive, one DoF
+                    P[K.ANORM, i] = math.sqrt(abs(v)) if v != 0.0 else 1.0
+                elif name == "goal":
+                    if restart and P[K.G0, i] != v:
+                        S[K.H, i] = 0.0
+                    P[K.G0, i] = v
+                else:
+                    P[K.SW, i] = v
 
     def _seed_rhythm(self, mu_new: np.ndarray) -> None:
         """Start a rhythm switched on from rest: (x - y, z) = (0, 0) is an equilibrium (unstable
