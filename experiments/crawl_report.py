@@ -1,5 +1,5 @@
 """Every measurement behind the crawling results, in one run: writes docs/results/crawl.json
-and docs/results/crawl.md.  Takes ~5 min on 2 cores:
+and docs/results/crawl.md.  Takes 1-2 min on 2 cores:
 
     .venv/bin/python experiments/crawl_report.py
 """
@@ -20,12 +20,21 @@ OUT = Path(__file__).resolve().parent.parent / "docs" / "results"
 SEEDS10 = tuple(range(10))
 
 
+def _in_trot(r: dict) -> bool:
+    """Both diagonal pairs touch down within 0.1 cycle of each other."""
+    d = [phase_apart(r["phase"], "left_arm", "right_leg"),
+         phase_apart(r["phase"], "right_arm", "left_leg")]  # fmt: skip
+    return all(x is not None and x <= 0.1 for x in d)
+
+
 def _rate(rs: list[dict]) -> dict:
     return {
         "runs": len(rs),
         "falls": sum(r["fell"] for r in rs),
         "distance_m_mean": float(np.mean([r["distance_m"] for r in rs])),
         "distance_m_min": float(np.min([r["distance_m"] for r in rs])),
+        "in_trot": sum(_in_trot(r) for r in rs if not r["fell"]),
+        "cycle_s_mean": float(np.nanmean([r["cycle_s"] or math.nan for r in rs])),
     }
 
 
@@ -52,6 +61,7 @@ def main() -> None:
         for s in SEEDS10:
             add(f"slope8_fb{int(fb)}", {"feedback": fb}, s, 20.0, slope=8.0)
             add(f"push3_fb{int(fb)}", {"feedback": fb}, s, 20.0, push=3.0)
+            add(f"flat_fb{int(fb)}", {"feedback": fb}, s, 20.0)
     for t in (0.3, -0.3):
         for s in (0, 1, 2, 3):
             add(f"turn{t:+.1f}", {"turn": t}, s, 30.0)
@@ -66,7 +76,8 @@ def main() -> None:
     for tag, r in zip(tags, results, strict=True):
         by.setdefault(tag, []).append(r)
     report = {"runs": by}
-    report["feedback_pays"] = {k: _rate(by[k]) for k in by if k.startswith(("slope8", "push3"))}
+    compared = ("slope8", "push3", "flat_fb")
+    report["feedback_pays"] = {k: _rate(by[k]) for k in by if k.startswith(compared)}
     report["infant"] = infant_stats([r for k in by if k.startswith("speed_") for r in by[k]])
     report["trot"] = {tag: [_trot(r) for r in by[tag]] for tag in ("default_60s",)}
     OUT.mkdir(parents=True, exist_ok=True)
@@ -97,9 +108,13 @@ def main() -> None:
                      fmt(r["realtime_factor"]), fmt(r["controller_share"])]  # fmt: skip
             lines.append("| " + " | ".join(str(c) for c in cells) + " |")
     lines += ["", "## Feedback on vs off (10 seeds, 20 s)", "",
-              "| condition | falls | mean distance m |", "|---|---|---|"]  # fmt: skip
+              "In trot: runs whose diagonal pairs both touch down within 0.1 cycle.", "",
+              "| condition | falls | mean distance m | in trot | mean cycle s |",
+              "|---|---|---|---|---|"]  # fmt: skip
     for k, v in report["feedback_pays"].items():
-        lines.append(f"| {k} | {v['falls']}/{v['runs']} | {v['distance_m_mean']:.3f} |")
+        trot = f"{v['in_trot']}/{v['runs'] - v['falls']}"
+        lines.append(f"| {k} | {v['falls']}/{v['runs']} | {v['distance_m_mean']:.3f} | "
+                     f"{trot} | {v['cycle_s_mean']:.2f} |")  # fmt: skip
     lines += ["", "## Trot timing (defaults, 60 s): phase differences in cycles, touchdowns", "",
               "| seed | LA-RL | RA-LL | LA-RA | LL-RL | LA-LL | RA-RL |",
               "|---|---|---|---|---|---|---|"]  # fmt: skip
