@@ -155,13 +155,16 @@ class CrawlParams:
     """Phase (cycles; swing is [0, 0.5)) from which a touchdown ends the swing at once (Eq 16
     fast transition into stance).  The fast transition pushes ``z`` across zero at the
     current ``x``; at mid-swing ``x - y`` is near 0, so it leaves the oscillator near its
-    centre.  The knees, barely lifted, "touch down" right at 0.25-0.29 in about half their
-    swings, which shrinks the leg rhythm to 4-25 % of its amplitude each time (seeds 0-1,
-    20 s).  With 0.3 (10 seeds, 20 s; ``experiments/feedback_rules.py``) the flat distance
-    rose from 1.95 to 2.51 m (open loop 2.32), the 8 deg climb from 0.40 to 0.85 m, a 3 N s
-    push from 1.92 to 2.49 m (open loop 2.30), no falls; but the diagonals moved 0.13-0.22
-    cycle apart in 11 of 12 seeds (60 s, ``experiments/heading_hold.py``): the collapses
-    were what kept the legs in step with the arms."""
+    centre.  The knees, barely lifted, "touch down" at 0.25-0.29 in about half their swings,
+    which shrinks the leg rhythm to 4-25 % of its amplitude each time (seeds 0-1, 20 s).
+    Starting the zone later removes that and speeds the crawl up, but loses the trot: the
+    collapses are what keep the legs in step with the arms.  60 s, seeds 0-7
+    (``experiments/heading_hold.py``): 0.27, 0.28, 0.3 and 0.32 ran at 0.123-0.138 m/s
+    (0.25: 0.103) with the diagonals 0.06-0.31 cycle apart, beyond 0.1 in 5 to 8 of the 8
+    seeds (0.25: 2 of 8, 0.104 and 0.214).  With 0.3 (10 seeds, 20 s;
+    ``experiments/feedback_rules.py``) the flat distance rose from 1.95 to 2.51 m (open loop
+    2.32), the 8 deg climb from 0.40 to 0.85 m, after a 3 N s push from 1.92 to 2.49 m (open
+    loop 2.30), no falls."""
     max_stop_s: float = 0.15
     """Longest an Eq 16 stop may hold a limb (s).  Longer waits stretch the stances they hold,
     and the touch-measured stance follows the command less: with 0.4 the speed
