@@ -61,11 +61,11 @@ above), noslip (stops creep too but costs ~40 %).
   contact.
 * Touch pads: a box collision geom on each palm (0.05 x 0.08 m, on ``l_hand``/``r_hand``)
   and on the front of each shin below the knee (0.02 x 0.17 m, on ``l_lower_leg``/
-  ``r_lower_leg``), placed on the faces that point down in ``PAD_REFERENCE_POSTURE``, with
-  MuJoCo ``touch`` sensors ``touch_left_arm`` ... ``touch_right_leg`` on pad-sized sites.
-  The Robot backend (``sim/robot.py``) reports as each limb's touch the ground reaction of
-  the whole hand or shin instead: in the crawling posture a loaded hand also meets the
-  ground with its edge, where the pad sensor read 0 N.
+  ``r_lower_leg``), placed on the faces that point down in ``PAD_REFERENCE_POSTURE``.  The
+  model has no MuJoCo ``touch`` sensors: the Robot backend (``sim/robot.py``,
+  :class:`TouchReader`) reports as each limb's touch the ground reaction of the whole hand
+  or shin, pad included, because in the crawling posture a loaded hand also meets the
+  ground with its edge, where a pad-sized touch sensor read 0 N (earlier builds had one).
 * Cameras: the URDF has no eye links (``head_without_eyes`` configuration), so ``left_eye`` and
   ``right_eye`` are attached to the ``head`` link, 0.034 m left/right of the mid-plane (iCub eye
   baseline 68 mm), 0.10 m above the head frame origin, just in front of the face, looking
