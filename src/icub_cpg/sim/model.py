@@ -61,11 +61,17 @@ above), noslip (stops creep too but costs ~40 %).
   contact.
 * Touch pads: a box collision geom on each palm (0.05 x 0.08 m, on ``l_hand``/``r_hand``)
   and on the front of each shin below the knee (0.02 x 0.17 m, on ``l_lower_leg``/
-  ``r_lower_leg``), placed on the faces that point down in ``PAD_REFERENCE_POSTURE``.  The
-  model has no MuJoCo ``touch`` sensors: the Robot backend (``sim/robot.py``,
-  :class:`TouchReader`) reports as each limb's touch the ground reaction of the whole hand
-  or shin, pad included, because in the crawling posture a loaded hand also meets the
-  ground with its edge, where a pad-sized touch sensor read 0 N (earlier builds had one).
+  ``r_lower_leg``), meant to lie on the faces that point down in ``PAD_REFERENCE_POSTURE``.
+  Known bug, kept because the crawl's gains were tuned with it: the pad frame is built
+  left-handed (across = normal x along), so the quaternion it becomes turns the pads 58-75
+  deg away from facing the floor, and on the shins' capsules the face is snapped to one of
+  two arbitrary radial axes, so the knee pads differ between the legs; this asymmetry is the
+  crawl's right drift (``experiments/symmetric_model.py``; the fix is on the branch
+  ``model-pad-fix``).  The model has no MuJoCo ``touch`` sensors: the Robot backend
+  (``sim/robot.py``, :class:`TouchReader`) reports as each limb's touch the ground reaction
+  of the whole hand or shin, pad included, because in the crawling posture a loaded hand
+  also meets the ground with its edge, where a pad-sized touch sensor read 0 N (earlier
+  builds had one).
 * Cameras: the URDF has no eye links (``head_without_eyes`` configuration), so ``left_eye`` and
   ``right_eye`` are attached to the ``head`` link, 0.034 m left/right of the mid-plane (iCub eye
   baseline 68 mm), 0.10 m above the head frame origin, just in front of the face, looking
@@ -361,7 +367,8 @@ def _build_spec(name: str) -> tuple[mujoco.MjSpec, dict]:
         a.forcerange = [-frc, frc]
         a.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
 
-    # --- touch pads: face is the one pointing down in the all-fours posture
+    # --- touch pads: face is the one pointing down in the all-fours posture (meant to be:
+    # the frame below is left-handed, see the module docstring)
     model1 = spec.compile()
     data1 = mujoco.MjData(model1)
     _set_qpos(model1, data1, PAD_REFERENCE_POSTURE, ALL_FOURS_ROOT_QUAT)
