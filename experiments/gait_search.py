@@ -1,15 +1,23 @@
 """Random search over the crawl parameters and the all-fours posture (how the defaults were found).
 
-Each candidate perturbs the current defaults (``CrawlParams`` and ``POSTURES["all_fours"]``)
-by Gaussian steps of ``--scale`` times each range, then crawls in every scenario below; one
-JSON line per candidate (parameters, posture, per-scenario summary) goes to ``--out``.  The
-defaults of this commit came from rounds of this kind: wide ones over the posture ranges below,
-then local ones (scale 0.03-0.06) scored on surviving every scenario, the 60 s heading, the
-diagonal phase difference, turning the commanded way and speed.  Runs take ~2-8 s of wall time
-each on this 2-core machine (2 processes).
+Each candidate perturbs a starting point (the current ``CrawlParams`` and
+``POSTURES["all_fours"]``, changed by ``--base``, or a candidate of an earlier search with
+``--around FILE:LINE``) by Gaussian steps of ``--scale`` times each range, then crawls in
+every scenario of the chosen screen; one JSON line per candidate (parameters, posture,
+per-scenario summary) goes to ``--out``.  The defaults of this commit came from rounds of
+this kind: wide ones over the posture ranges below, then local ones (scale 0.02-0.06)
+scored on surviving every scenario, the 60 s heading, the diagonal phase difference,
+turning the commanded way and speed.
+
+``--screen quick`` (5 runs per candidate, ~10 s of wall time on this 2-core machine) is the
+one the defaults came from; ``--screen wide`` (29 runs, ~1-2 min) adds what the issue
+measures: 6 seeds on the flat, left turns on 4 seeds, a 3 N s push with and without
+feedback, the 8 deg slope and a 6-run speed sweep.  ``--rank FILE`` prints the candidates
+of a wide search that meet every target, and the nearest misses.
 
     .venv/bin/python experiments/gait_search.py --candidates 100 --out search.jsonl [--scale 0.05] \
-        [--base '{"touchdown_from": 0.3}']
+        [--base '{"touchdown_from": 0.3}' | --around search.jsonl:17] [--screen wide]
+    .venv/bin/python experiments/gait_search.py --rank search.jsonl
 """
 
 from __future__ import annotations
@@ -19,6 +27,7 @@ import json
 import random
 import sys
 from dataclasses import asdict
+from pathlib import Path
 from typing import Any
 
 PARAM_RANGES = {
@@ -33,13 +42,30 @@ POSTURE_RANGES = {
     "elbow": (0.15, 0.6), "hip_pitch": (0.95, 1.25), "hip_roll": (0.15, 0.5),
 }  # fmt: skip
 """Posture values shared by both sides (``shoulder_pitch`` sets l_ and r_shoulder_pitch)."""
-SCENARIOS: list[tuple[int, float, str | None, float, float, dict[str, float]]] = [
-    (0, 60.0, None, 0.0, 0.0, {}),  # seed, duration, touch fault, slope deg, push N s, extra
-    (1, 60.0, None, 0.0, 0.0, {}),
-    (0, 20.0, "left_leg", 0.0, 0.0, {}),
-    (0, 30.0, None, 0.0, 0.0, {"turn": 0.3}),
-    (0, 30.0, None, 0.0, 0.0, {"turn": -0.3}),
+Scenario = tuple[str, tuple[int, float, str | None, float, float, dict[str, Any]]]
+SCENARIOS: list[Scenario] = [
+    ("flat60", (0, 60.0, None, 0.0, 0.0, {})),  # seed, duration, fault, slope, push N s, extra
+    ("flat60", (1, 60.0, None, 0.0, 0.0, {})),
+    ("fault", (0, 20.0, "left_leg", 0.0, 0.0, {})),
+    ("turn+", (0, 30.0, None, 0.0, 0.0, {"turn": 0.3})),
+    ("turn-", (0, 30.0, None, 0.0, 0.0, {"turn": -0.3})),
 ]
+WIDE: list[Scenario] = (
+    [("flat60", (s, 60.0, None, 0.0, 0.0, {})) for s in range(6)]
+    + [("turn+", (s, 30.0, None, 0.0, 0.0, {"turn": 0.3})) for s in range(4)]
+    + [("turn-", (0, 30.0, None, 0.0, 0.0, {"turn": -0.3}))]
+    + [("push_fb", (s, 20.0, None, 0.0, 3.0, {})) for s in range(4)]
+    + [("push_open", (s, 20.0, None, 0.0, 3.0, {"feedback": False})) for s in range(4)]
+    + [("slope_fb", (s, 20.0, None, 8.0, 0.0, {})) for s in range(2)]
+    + [("fault", (0, 30.0, "left_leg", 0.0, 0.0, {}))]
+    + [("sweep", (s, 20.0, None, 0.0, 0.0, {"stance_s": st, "ramp_s": 3.0}))
+       for st in (0.8, 1.0, 1.2) for s in (0, 1)]
+)  # fmt: skip
+
+
+def _mean(d: dict[str, float | None]) -> float:
+    vals = [v for v in d.values() if v is not None]
+    return sum(vals) / len(vals) if vals else float("nan")
 
 
 def joint_values(posture: dict[str, float]) -> dict[str, float]:
@@ -73,8 +99,9 @@ def run_job(job: tuple[dict[str, Any], dict[str, float], tuple]) -> dict[str, An
         return {"error": str(exc)}
     s = summary(rec)
 
-    keys = ("fell", "fell_at_s", "speed_mps", "heading_change_deg", "hands_lead_s")
+    keys = ("fell", "fell_at_s", "speed_mps", "heading_change_deg", "hands_lead_s", "distance_m")
     out: dict[str, Any] = {k: s[k] for k in keys}
+    out["stance_mean_s"] = _mean(s["stance_s"])
     out["diagonals"] = [
         phase_apart(s["phase"], "left_arm", "right_leg"),
         phase_apart(s["phase"], "right_arm", "left_leg"),
@@ -82,14 +109,57 @@ def run_job(job: tuple[dict[str, Any], dict[str, float], tuple]) -> dict[str, An
     return out
 
 
+def rank(path: str) -> list[str]:
+    """Lines describing the candidates of a wide search: those meeting every target first."""
+    import numpy as np
+
+    rows = []
+    for i, line in enumerate(Path(path).read_text().splitlines()):
+        runs: dict[str, list[dict[str, Any]]] = {}
+        for r in json.loads(line)["runs"]:
+            runs.setdefault(r.get("tag", "?"), []).append(r)
+        if any(
+            k not in runs for k in ("flat60", "turn+", "turn-", "push_fb", "push_open", "sweep")
+        ):
+            continue
+        falls = sum(r["fell"] for k, rs in runs.items() if k != "push_open" for r in rs)
+        heading = max(abs(r["heading_change_deg"]) for r in runs["flat60"])
+        diag = max(max((d for d in r["diagonals"] if d is not None), default=1.0)
+                   for r in runs["flat60"])  # fmt: skip
+        turns = all(r["heading_change_deg"] > 5 for r in runs["turn+"]) and all(
+            r["heading_change_deg"] < -5 for r in runs["turn-"]
+        )
+        push = [
+            float(np.mean([r["distance_m"] for r in runs[k]])) for k in ("push_fb", "push_open")
+        ]
+        sw = [r for r in runs["sweep"] if not r["fell"]]
+        pearson = float(np.corrcoef([r["speed_mps"] for r in sw],
+                                    [r["stance_mean_s"] for r in sw])[0, 1])  # fmt: skip
+        ok = falls == 0 and heading <= 10 and diag <= 0.1 and turns and pearson <= -0.9
+        ok = ok and push[0] > push[1]
+        rows.append((not ok, falls, diag, i, f"{path}:{i} {'MEETS ALL' if ok else 'misses'}: "
+                     f"falls {falls}, |heading| <= {heading:.1f} deg, diagonals <= {diag:.3f}, "
+                     f"turns {'ok' if turns else 'wrong'}, sweep r {pearson:+.2f}, "
+                     f"push {push[0]:.2f} m (open loop {push[1]:.2f})"))  # fmt: skip
+    return [r[-1] for r in sorted(rows)]
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--rank", metavar="FILE", help="rank the candidates of a wide search")
     ap.add_argument("--candidates", type=int, default=50)
-    ap.add_argument("--out", required=True, help="JSON lines, appended")
+    ap.add_argument("--out", help="JSON lines, appended")
     ap.add_argument("--scale", type=float, default=0.05, help="step, as a fraction of each range")
     ap.add_argument("--seed", type=int, default=0, help="random seed of the search")
     ap.add_argument("--base", default="{}", help="JSON CrawlParams changes to search around")
+    ap.add_argument("--around", metavar="FILE:LINE", help="search around an earlier candidate")
+    ap.add_argument("--screen", choices=("quick", "wide"), default="quick")
     args = ap.parse_args()
+    if args.rank:
+        print("\n".join(rank(args.rank)[:20]))
+        return
+    if not args.out:
+        ap.error("--out is required (or --rank FILE)")
     from multiprocessing import get_context
 
     from tqdm import tqdm
@@ -100,6 +170,11 @@ def main() -> None:
     base_kw = asdict(CrawlParams(**json.loads(args.base)))
     base_posture = {k: POSTURES["all_fours"][k if k == "torso_pitch" else f"l_{k}"]
                     for k in POSTURE_RANGES}  # fmt: skip
+    if args.around:
+        file, _, line = args.around.rpartition(":")
+        start = json.loads(Path(file).read_text().splitlines()[int(line)])
+        base_kw.update(start["params"])
+        base_posture.update(start["posture"])
     rs = random.Random(args.seed)
 
     def step(value: float, lo: float, hi: float) -> float:
@@ -110,13 +185,15 @@ def main() -> None:
         kw = {k: step(base_kw[k], *r) for k, r in PARAM_RANGES.items()}
         posture = {k: step(base_posture[k], *r) for k, r in POSTURE_RANGES.items()}
         cands.append((kw, posture))
-    jobs = [(kw, joint_values(p), sc) for kw, p in cands for sc in SCENARIOS]
+    screen = WIDE if args.screen == "wide" else SCENARIOS
+    jobs = [(kw, joint_values(p), sc) for kw, p in cands for _, sc in screen]
     with get_context("spawn").Pool(2) as pool, open(args.out, "a") as f:
         res = list(tqdm(pool.imap(run_job, jobs), total=len(jobs), file=sys.stderr))
-        n = len(SCENARIOS)
+        n = len(screen)
         for i, (kw, posture) in enumerate(cands):
-            f.write(json.dumps({"params": kw, "posture": posture,
-                                "runs": res[n * i : n * (i + 1)]}) + "\n")  # fmt: skip
+            runs = [{"tag": tag, **r} for (tag, _), r in zip(screen, res[n * i : n * (i + 1)],
+                                                           strict=True)]  # fmt: skip
+            f.write(json.dumps({"params": kw, "posture": posture, "runs": runs}) + "\n")
 
 
 if __name__ == "__main__":
