@@ -67,7 +67,7 @@ def test_scalar_mode_equals_the_array_form() -> None:
     ph = np.concatenate([rng.random(3000), np.repeat(edges, 40)])
     x, z = _at(ph)
     flags = rng.random((4, len(ph))) < 0.5
-    for stop, late in ((True, 0.25), (False, 0.25), (True, 0.35)):
+    for stop, late in ((True, 0.25), (False, 0.25), (True, 0.35), (True, 0.48), (False, 0.5)):
         ref = eq16_modes(x, z, flags[0], flags[1], stop_at_swing_end=stop,
                          touchdown=flags[2], lost=flags[3], late_swing=late)  # fmt: skip
         got = [eq16_mode(p, *f, stop_at_swing_end=stop, late_swing=late)

@@ -105,7 +105,7 @@ def eq16_mode(
         if not support:
             return STOP
         return FAST if lost else NONE
-    if late_swing <= phase < 0.5:  # late swing; END_OF_SWING is its last ``width``
+    if min(late_swing, 0.5 - width) <= phase < 0.5:  # late swing, END_OF_SWING at its end
         if stop_at_swing_end and phase >= 0.5 - width and not contact:
             return STOP
         return FAST if touchdown else NONE
