@@ -10,8 +10,8 @@ scored on surviving every scenario, the 60 s heading, the diagonal phase differe
 turning the commanded way and speed.
 
 ``--screen quick`` (5 runs per candidate, ~10 s of wall time on this 2-core machine) is the
-one the defaults came from; ``--screen wide`` (29 runs, ~1-2 min) adds what the issue
-measures: 6 seeds on the flat, left turns on 4 seeds, a 3 N s push with and without
+one the defaults came from; ``--screen wide`` (28 runs, ~25 s when the machine is quiet) adds what
+the issue measures: 6 seeds on the flat, left turns on 4 seeds, a 3 N s push with and without
 feedback, the 8 deg slope and a 6-run speed sweep.  ``--rank FILE`` prints the candidates
 of a wide search that meet every target, and the nearest misses.
 
