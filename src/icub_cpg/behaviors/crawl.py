@@ -45,7 +45,7 @@ _PS = slice(0, 13, 4)  # the same, as a slice (views instead of copies)
 # Eq 15 slaves: shoulder roll and elbow of each arm, hip roll of each leg, and their limbs
 _SLAVE_DOF = np.array([1, 3, 5, 7, 9, 13])
 _SLAVE_LIMB = np.array([0, 0, 1, 1, 2, 3])
-_SLAVE_DOF_L, _SLAVE_LIMB_L = _SLAVE_DOF.tolist(), _SLAVE_LIMB.tolist()  # for the steer path
+_SLAVE_DOF_L, _SLAVE_LIMB_L = _SLAVE_DOF.tolist(), _SLAVE_LIMB.tolist()  # plain-Python forms
 _STEER_DOFS = list(PITCH)
 _TORSO_ROLL = CRAWL_DOFS.index("torso_roll")
 SIGN = np.ones(len(CRAWL_DOFS))
@@ -305,30 +305,27 @@ class Crawler:
         amp_hip = p.step_amplitude * max(self._ramp, 0.05)
         ratio = 1.0 - p.turn_ratio_gain * turn  # left / right step-length ratio
         left, right = 2.0 * ratio / (1.0 + ratio), 2.0 / (1.0 + ratio)
-        if steer:  # the same values in plain Python (every tick while the heading hold works)
-            sr = self.shoulder_ratio
-            amps_l = [sr * left * amp_hip, sr * right * amp_hip, left * amp_hip, right * amp_hip]
-            mu_l = [a * a if a > 1e-4 else -1.0 for a in amps_l]
-            lift_l = [p.lift_shoulder_roll, p.lift_elbow] * 2 + [p.lift_hip_roll] * 2
-            gain_l = [g / max(amps_l[k], 1e-3) for g, k in zip(lift_l, _SLAVE_LIMB_L, strict=True)]
-            roll = float(self._goal0[_TORSO_ROLL]) + p.turn_roll_gain * turn
-            self._amp = [math.sqrt(max(m, 0.0)) for m in mu_l]
-            self.mp.set_dofs(_STEER_DOFS, mu=mu_l)
-            self.mp.set_dofs(_SLAVE_DOF_L, slave_gain=gain_l)
-            self.mp.set_dofs([_TORSO_ROLL], goal=[roll], restart=restart)
-            return
-        amps = np.array([self.shoulder_ratio * left, self.shoulder_ratio * right, left, right])
-        amps *= amp_hip
-        mu = np.full(n, -1.0)
-        mu[_PS] = np.where(amps > 1e-4, amps * amps, -1.0)
+        # pitch amplitudes (plain Python: on ~60 % of ticks the heading hold re-sends them)
+        sr = self.shoulder_ratio
+        amps = [sr * left * amp_hip, sr * right * amp_hip, left * amp_hip, right * amp_hip]
+        mu4 = [a * a if a > 1e-4 else -1.0 for a in amps]
         # Eq 15 weights from the lift wanted at mid-swing: arms lift shoulder roll and elbow
         # with their shoulder pitch, legs the hip roll with their hip pitch
-        lift = np.array([p.lift_shoulder_roll, p.lift_elbow] * 2 + [p.lift_hip_roll] * 2)
+        lift = [p.lift_shoulder_roll, p.lift_elbow] * 2 + [p.lift_hip_roll] * 2
+        gains = [g / max(amps[k], 1e-3) for g, k in zip(lift, _SLAVE_LIMB_L, strict=True)]
+        roll = float(self._goal0[_TORSO_ROLL]) + p.turn_roll_gain * turn
+        self._amp = [math.sqrt(max(m, 0.0)) for m in mu4]
+        if steer:
+            self.mp.set_dofs(_STEER_DOFS, mu=mu4)
+            self.mp.set_dofs(_SLAVE_DOF_L, slave_gain=gains)
+            self.mp.set_dofs([_TORSO_ROLL], goal=[roll], restart=restart)
+            return
+        mu = np.full(n, -1.0)
+        mu[_PS] = mu4
         gain = np.zeros(n)
-        gain[_SLAVE_DOF] = lift / np.maximum(amps, 1e-3)[_SLAVE_LIMB]
+        gain[_SLAVE_DOF] = gains
         goal = self._goal0.copy()
-        goal[_TORSO_ROLL] += p.turn_roll_gain * turn
-        self._amp = np.sqrt(np.maximum(mu[_PS], 0.0)).tolist()
+        goal[_TORSO_ROLL] = roll
         slave = np.full(n, -1)
         slave[_SLAVE_DOF] = np.array(PITCH)[_SLAVE_LIMB]
         self.mp.set(
