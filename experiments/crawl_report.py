@@ -20,13 +20,6 @@ OUT = Path(__file__).resolve().parent.parent / "docs" / "results"
 SEEDS10 = tuple(range(10))
 
 
-def _in_trot(r: dict) -> bool:
-    """Both diagonal pairs touch down within 0.1 cycle of each other."""
-    d = [phase_apart(r["phase"], "left_arm", "right_leg"),
-         phase_apart(r["phase"], "right_arm", "left_leg")]  # fmt: skip
-    return all(x is not None and x <= 0.1 for x in d)
-
-
 def _rate(rs: list[dict]) -> dict:
     return {
         "runs": len(rs),
@@ -46,6 +39,12 @@ _PAIRS = {"LA-RL": ("left_arm", "right_leg"), "RA-LL": ("right_arm", "left_leg")
 def _trot(r: dict) -> dict:
     """Phase difference (cycles, 0-0.5) of each limb pair, from the touchdown phases."""
     return {name: phase_apart(r["phase"], a, b) for name, (a, b) in _PAIRS.items()}
+
+
+def _in_trot(r: dict) -> bool:
+    """Both diagonal pairs touch down within 0.1 cycle of each other."""
+    t = _trot(r)
+    return all(t[k] is not None and t[k] <= 0.1 for k in ("LA-RL", "RA-LL"))
 
 
 def main() -> None:
