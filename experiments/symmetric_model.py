@@ -32,7 +32,7 @@ MIRROR = np.diag([1.0, -1.0, 1.0])  # the sagittal plane of the root frame (y is
 TRUNK = ("root_link", "torso_1", "torso_2", "chest", "neck_1", "neck_2", "head")
 
 
-def _frames(model: Any) -> tuple[Any, Any, Any]:
+def _frames(model: Any) -> tuple[np.ndarray, np.ndarray]:
     """Body rotations and positions in the root frame at the all-fours posture."""
     import mujoco
 
@@ -47,19 +47,7 @@ def _frames(model: Any) -> tuple[Any, Any, Any]:
     r0, p0 = d.xmat[root].reshape(3, 3), d.xpos[root]
     rot = np.einsum("ij,bjk->bik", r0.T, d.xmat.reshape(-1, 3, 3))
     pos = (d.xpos - p0) @ r0
-    return mujoco, rot, pos
-
-
-def _quat2mat(mujoco: Any, q: np.ndarray) -> np.ndarray:
-    m = np.zeros(9)
-    mujoco.mju_quat2Mat(m, q)
-    return m.reshape(3, 3)
-
-
-def _mat2quat(mujoco: Any, m: np.ndarray) -> np.ndarray:
-    q = np.zeros(4)
-    mujoco.mju_mat2Quat(q, np.ascontiguousarray(m).reshape(-1))
-    return q
+    return rot, pos
 
 
 def _pairs(names: list[str], source: str) -> list[tuple[str, str]]:
@@ -73,62 +61,70 @@ def _pairs(names: list[str], source: str) -> list[tuple[str, str]]:
     return out
 
 
+def _inertia(model: Any, rot: np.ndarray, i: int) -> np.ndarray:
+    """Body ``i``'s inertia matrix in the root frame."""
+    from icub_cpg.sim.model import _quat2mat
+
+    q = _quat2mat(model.body_iquat[i])
+    return rot[i] @ q @ np.diag(model.body_inertia[i]) @ q.T @ rot[i].T
+
+
+def _set_inertia(model: Any, rot: np.ndarray, i: int, inertia: np.ndarray) -> None:
+    """Store a root-frame inertia matrix as body ``i``'s principal axes and moments."""
+    from icub_cpg.sim.model import _mat2quat
+
+    w, v = np.linalg.eigh(rot[i].T @ inertia @ rot[i])
+    if np.linalg.det(v) < 0:
+        v[:, 0] = -v[:, 0]
+    model.body_iquat[i] = _mat2quat(v)
+    model.body_inertia[i] = w
+
+
 def mirror_inertia(model: Any, source: str) -> None:
     """Give each limb body on the other side of ``model`` (a ``mujoco.MjModel``, changed in
     place) the mirror image of ``source``'s ('l' or 'r') inertial parameters."""
-    mujoco, rot, pos = _frames(model)
+    rot, pos = _frames(model)
     names = [model.body(i).name for i in range(model.nbody)]
     for na, nb in _pairs(names, source):
         a, b = model.body(na).id, model.body(nb).id
-        ia = _quat2mat(mujoco, model.body_iquat[a])
         com_a = pos[a] + rot[a] @ model.body_ipos[a]
-        inertia_a = rot[a] @ ia @ np.diag(model.body_inertia[a]) @ ia.T @ rot[a].T
-        inertia_b = rot[b].T @ (MIRROR @ inertia_a @ MIRROR) @ rot[b]
-        w, v = np.linalg.eigh(inertia_b)
-        if np.linalg.det(v) < 0:
-            v[:, 0] = -v[:, 0]
         model.body_mass[b] = model.body_mass[a]
         model.body_ipos[b] = rot[b].T @ (MIRROR @ com_a - pos[b])
-        model.body_iquat[b] = _mat2quat(mujoco, v)
-        model.body_inertia[b] = w
+        _set_inertia(model, rot, b, MIRROR @ _inertia(model, rot, a) @ MIRROR)
 
 
 def mirror_geoms(model: Any, source: str, only: str = "") -> None:
     """The same for the limbs' collision primitives and touch pads (type, size, pose); with
     ``only``, just the geoms whose names start with it."""
-    mujoco, rot, pos = _frames(model)
+    from icub_cpg.sim.model import _mat2quat, _quat2mat
+
+    rot, pos = _frames(model)
     names = [model.geom(i).name for i in range(model.ngeom)]
     names = [n for n in names if n.startswith(only) or n.replace("right", "left").startswith(only)]
-    flip = np.diag([1.0, -1.0, 1.0])  # turns the mirror image back into a rotation
     for na, nb in _pairs([n for n in names if n], source):
         a, b = model.geom(na).id, model.geom(nb).id
         ba, bb = model.geom_bodyid[a], model.geom_bodyid[b]
-        ga = rot[ba] @ _quat2mat(mujoco, model.geom_quat[a])
+        ga = rot[ba] @ _quat2mat(model.geom_quat[a])
         ca = pos[ba] + rot[ba] @ model.geom_pos[a]
         model.geom_type[b] = model.geom_type[a]
         model.geom_size[b] = model.geom_size[a]
         model.geom_rbound[b] = model.geom_rbound[a]
         model.geom_aabb[b] = model.geom_aabb[a]
         model.geom_pos[b] = rot[bb].T @ (MIRROR @ ca - pos[bb])
-        model.geom_quat[b] = _mat2quat(mujoco, rot[bb].T @ MIRROR @ ga @ flip)
+        # the mirror image flipped along the geom's y axis again: a rotation, the same shape
+        model.geom_quat[b] = _mat2quat(rot[bb].T @ MIRROR @ ga @ MIRROR)
 
 
 def symmetric_trunk(model: Any) -> None:
     """Centres of mass of the trunk bodies onto the sagittal plane, inertias symmetric."""
-    mujoco, rot, pos = _frames(model)
+    rot, pos = _frames(model)
     for n in TRUNK:
         i = model.body(n).id
         com = pos[i] + rot[i] @ model.body_ipos[i]
         com[1] = 0.0
-        qi = _quat2mat(mujoco, model.body_iquat[i])
-        inertia = rot[i] @ qi @ np.diag(model.body_inertia[i]) @ qi.T @ rot[i].T
-        inertia = rot[i].T @ (0.5 * (inertia + MIRROR @ inertia @ MIRROR)) @ rot[i]
-        w, v = np.linalg.eigh(inertia)
-        if np.linalg.det(v) < 0:
-            v[:, 0] = -v[:, 0]
+        inertia = _inertia(model, rot, i)
         model.body_ipos[i] = rot[i].T @ (com - pos[i])
-        model.body_iquat[i] = _mat2quat(mujoco, v)
-        model.body_inertia[i] = w
+        _set_inertia(model, rot, i, 0.5 * (inertia + MIRROR @ inertia @ MIRROR))
 
 
 VARIANTS: dict[str, tuple[str, ...]] = {
