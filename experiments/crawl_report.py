@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from icub_cpg.analysis.gait import phase_apart
+from icub_cpg.analysis.gait import diagonal_gaps, phase_apart
 from icub_cpg.analysis.gait_plots import infant_stats
 from icub_cpg.cli.crawl import INFANT_STANCES, SWEEP_RAMP_S, SWEEP_SEEDS, run_many
 
@@ -43,8 +43,7 @@ def _trot(r: dict) -> dict:
 
 def _in_trot(r: dict) -> bool:
     """Both diagonal pairs touch down within 0.1 cycle of each other."""
-    t = _trot(r)
-    return all(t[k] is not None and t[k] <= 0.1 for k in ("LA-RL", "RA-LL"))
+    return all(d is not None and d <= 0.1 for d in diagonal_gaps(r["phase"]))
 
 
 def main() -> None:

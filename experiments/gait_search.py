@@ -82,7 +82,7 @@ def joint_values(posture: dict[str, float]) -> dict[str, float]:
 def run_job(job: tuple[dict[str, Any], dict[str, float], tuple]) -> dict[str, Any]:
     """One crawl with a posture override (in a worker process)."""
     kw, joints, (seed, duration, fault, slope, push, extra) = job
-    from icub_cpg.analysis.gait import phase_apart
+    from icub_cpg.analysis.gait import diagonal_gaps
     from icub_cpg.behaviors.crawl import CrawlParams
     from icub_cpg.cli.crawl import crawl_once, summary
     from icub_cpg.robot import icub
@@ -102,10 +102,7 @@ def run_job(job: tuple[dict[str, Any], dict[str, float], tuple]) -> dict[str, An
     keys = ("fell", "fell_at_s", "speed_mps", "heading_change_deg", "hands_lead_s", "distance_m")
     out: dict[str, Any] = {k: s[k] for k in keys}
     out["stance_mean_s"] = _mean(s["stance_s"])
-    out["diagonals"] = [
-        phase_apart(s["phase"], "left_arm", "right_leg"),
-        phase_apart(s["phase"], "right_arm", "left_leg"),
-    ]
+    out["diagonals"] = diagonal_gaps(s["phase"])
     return out
 
 

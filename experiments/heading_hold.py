@@ -21,7 +21,7 @@ import numpy as np
 
 
 def _run(job: tuple[dict[str, Any], int]) -> tuple[float, float, float, bool, float]:
-    from icub_cpg.analysis.gait import phase_apart
+    from icub_cpg.analysis.gait import diagonal_gaps
     from icub_cpg.behaviors.crawl import CrawlParams
     from icub_cpg.cli.crawl import crawl_once, summary
     from icub_cpg.robot.icub import base_heading
@@ -34,9 +34,7 @@ def _run(job: tuple[dict[str, Any], int]) -> tuple[float, float, float, bool, fl
     # the root link yaws +-25 deg within every cycle: average that out over one cycle
     n = max(1, round((s["cycle_s"] or 1.0) / 0.01))
     smooth = np.convolve(h, np.ones(n) / n, mode="valid")
-    ph = s["phase"]
-    diag = [phase_apart(ph, "left_arm", "right_leg"), phase_apart(ph, "right_arm", "left_leg")]
-    worst = max((d for d in diag if d is not None), default=float("nan"))
+    worst = max((d for d in diagonal_gaps(s["phase"]) if d is not None), default=float("nan"))
     return s["heading_change_deg"], float(np.abs(smooth).max()), s["speed_mps"], s["fell"], worst
 
 

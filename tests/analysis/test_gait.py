@@ -7,7 +7,14 @@ import math
 import numpy as np
 import pytest
 
-from icub_cpg.analysis.gait import clean, contacts, cycle_heading, lag_cycles, summarize
+from icub_cpg.analysis.gait import (
+    clean,
+    contacts,
+    cycle_heading,
+    diagonal_gaps,
+    lag_cycles,
+    summarize,
+)
 from icub_cpg.robot.icub import base_heading
 
 DT = 0.01
@@ -92,3 +99,9 @@ def test_lag_and_heading_helpers() -> None:
     ref = np.arange(0, 10, 1.0)
     assert lag_cycles(ref + 0.25, ref) == pytest.approx(0.25)
     assert base_heading(_quat_for_heading(0.3)) == pytest.approx(0.3)
+
+
+def test_diagonal_gaps_are_the_two_trot_pairs() -> None:
+    ph = {"left_arm": 0.45, "right_arm": 0.97, "left_leg": 0.0, "right_leg": 0.52}
+    assert diagonal_gaps(ph) == pytest.approx([0.07, 0.03])
+    assert diagonal_gaps({**ph, "right_leg": None}) == [None, pytest.approx(0.03)]

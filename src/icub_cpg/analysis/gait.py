@@ -114,6 +114,15 @@ def phase_apart(phase: dict[str, float | None], a: str, b: str) -> float | None:
     return min(d, 1.0 - d)
 
 
+DIAGONALS = (("left_arm", "right_leg"), ("right_arm", "left_leg"))
+"""The limb pairs that touch down together in a trot."""
+
+
+def diagonal_gaps(phase: dict[str, float | None]) -> list[float | None]:
+    """:func:`phase_apart` of both diagonal pairs (:data:`DIAGONALS`), in that order."""
+    return [phase_apart(phase, a, b) for a, b in DIAGONALS]
+
+
 def cycle_heading(h: np.ndarray, n: int) -> float:
     """The heading (rad) at the end of an unwrapped heading series ``h`` with its within-cycle
     swing removed: the mean over the last cycle of ``n`` samples, moved forward by half a
