@@ -23,7 +23,7 @@ class CrawlRun:
     """Everything a crawl run recorded, per control tick."""
 
     t: list[float] = field(default_factory=list)
-    touch: list[np.ndarray] = field(default_factory=list)
+    touch: list[list[float]] = field(default_factory=list)  # N, LIMBS order
     base_pos: list[np.ndarray] = field(default_factory=list)
     base_quat: list[np.ndarray] = field(default_factory=list)
     q: list[np.ndarray] = field(default_factory=list)
@@ -71,9 +71,9 @@ def crawl_once(
 
     def tick(reading: Any) -> bool:
         rec.t.append(reading.time)
-        rec.touch.append(
-            np.array([reading.touch[k] for k in ("left_arm", "right_arm", "left_leg", "right_leg")])
-        )
+        touch = reading.touch
+        rec.touch.append([touch["left_arm"], touch["right_arm"], touch["left_leg"],
+                          touch["right_leg"]])  # fmt: skip
         rec.base_pos.append(reading.base_pos)
         rec.base_quat.append(reading.base_quat)
         rec.q.append(reading.q)

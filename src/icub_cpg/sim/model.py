@@ -542,9 +542,13 @@ class TouchReader:
 
     def __call__(self, data: mujoco.MjData) -> np.ndarray:
         """Shape (4,), LIMBS order."""
+        return np.array(self.forces(data))
+
+    def forces(self, data: mujoco.MjData) -> list[float]:
+        """The same as a list of 4 floats (what the robot's read-out needs every tick)."""
         out = [0.0, 0.0, 0.0, 0.0]
         if data.ncon == 0:
-            return np.array(out)
+            return out
         limb_of, robot, force = self._limb_of, self._robot, data.efc_force
         for (g0, g1), adr in zip(data.contact.geom.tolist(), data.contact.efc_address.tolist(),
                                  strict=True):  # fmt: skip
@@ -555,8 +559,8 @@ class TouchReader:
             else:
                 continue
             if adr >= 0:  # with elliptic cones a contact's first row is its normal force
-                out[k] += force[adr]
-        return np.array(out)
+                out[k] += float(force[adr])
+        return out
 
 
 @dataclass(frozen=True)

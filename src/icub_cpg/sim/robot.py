@@ -172,18 +172,16 @@ class SimRobot:
 
     def read(self) -> Reading:
         d = self.data
-        sens = self.touch_forces()
-        touch = {
-            limb: (0.0 if limb in self._faulty else float(f))
-            for limb, f in zip(LIMBS, sens, strict=True)
-        }
+        touch = dict(zip(LIMBS, self._touch.forces(d), strict=True))
+        for limb in self._faulty:
+            touch[limb] = 0.0
         pos = quat = None
         if self._free:
             pos, quat = d.qpos[0:3].copy(), d.qpos[3:7].copy()
         return Reading(
             time=float(d.time),
-            q=d.qpos[self.info.qpos_adr].copy(),
-            dq=d.qvel[self.info.dof_adr].copy(),
+            q=d.qpos[self.info.qpos_adr],  # integer-array indexing copies
+            dq=d.qvel[self.info.dof_adr],
             touch=touch,
             base_pos=pos,
             base_quat=quat,
