@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import pickle
+
 import numpy as np
 import pytest
 
 from icub_cpg.analysis.signals import cycle_distance, period, relative_phase
 from icub_cpg.cpg import TROT, MotorPrimitives, embed
+from icub_cpg.cpg import kernel as K
 
 DT = 1e-3
 
@@ -436,6 +439,17 @@ def test_set_dofs_equals_set_with_the_full_arrays(restart: bool) -> None:
     assert np.array_equal(a.run(1.0), b.run(1.0))
 
 
+def test_a_pickled_network_runs_and_set_dofs_changes_only_the_copy() -> None:
+    a = MotorPrimitives(n=3, dt=0.01)
+    a.set(mu=[0.04, 0.01, -1.0], goal=0.1)
+    a.run(0.5)
+    b = pickle.loads(pickle.dumps(a))
+    assert np.array_equal(a.run(1.0), b.run(1.0))
+    b.set_dofs([1], mu=[0.09])
+    assert b.get("mu")[1] == 0.09 and a.get("mu")[1] == 0.01
+    assert b._P[0, K.AMP, 1] == pytest.approx(0.3)  # the derived amplitude row
+
+
 def test_set_dofs_rejects_bad_input_and_changes_nothing() -> None:
     mp = MotorPrimitives(n=3)
     before = mp._P.copy()
@@ -445,6 +459,8 @@ def test_set_dofs_rejects_bad_input_and_changes_nothing() -> None:
         mp.set_dofs([0, 1], goal=[0.1])
     with pytest.raises(ValueError, match=r"^dofs:"):
         mp.set_dofs([3], mu=[0.04])
+    with pytest.raises(ValueError, match=r"^dofs:"):
+        mp.set_dofs([0, -1], mu=[0.04, 0.04])
     with pytest.raises(ValueError, match=r"^omega:"):
         mp.set_dofs([0], omega=[1.0])
     with pytest.raises(ValueError, match=r"^set_dofs:"):

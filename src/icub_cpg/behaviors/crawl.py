@@ -61,7 +61,7 @@ SELF_CHECK_S = 0.3  # the pads are checked for load during the first 0.3 s of a 
 def heading(quat: np.ndarray) -> float:
     """Crawling direction (rad) of a root-link quaternion (w, x, y, z); the scalar form of
     :func:`~icub_cpg.robot.icub.base_heading` (called every control tick)."""
-    w, x, y, z = (float(v) for v in quat)
+    w, x, y, z = quat.tolist() if isinstance(quat, np.ndarray) else map(float, quat)
     return math.atan2(-(2.0 * (x * y + w * z)), -(1.0 - 2.0 * (y * y + z * z)))
 
 

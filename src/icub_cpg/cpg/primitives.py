@@ -183,6 +183,7 @@ class MotorPrimitives:
         B = self.batch
         self._S = K.empty_state(B, self.n)
         self._P = np.zeros((B, K.NP, self.n))
+        self._Pm, self._Sm = memoryview(self._P[0]), memoryview(self._S[0])  # for set_dofs
         self._CL = np.zeros((B, K.NCL))
         self._CL[:, K.CX] = 1.0
         self._CL[:, K.COM] = DEFAULTS["omega_swing"]
@@ -326,22 +327,23 @@ class MotorPrimitives:
         of entries every control tick.  Validated before anything changes."""
         if self.batched:
             raise ValueError("set_dofs: only for an unbatched network (use set)")
-        idx = [int(i) for i in dofs]
-        if any(not 0 <= i < self.n for i in idx):
+        # map() rather than generators: this runs a few times per control tick
+        idx = list(map(int, dofs))
+        if idx and (min(idx) < 0 or max(idx) >= self.n):
             raise ValueError(f"dofs: expected indices in [0, {self.n}), got {list(dofs)!r}")
         staged: dict[str, list[float]] = {}
         for name, values in params.items():
             if name not in self._DOF_PARAMS:
                 raise ValueError(f"{name}: set_dofs takes only mu, goal and slave_gain")
-            vals = [float(v) for v in values]
+            vals = list(map(float, values))
             if len(vals) != len(idx):
                 raise ValueError(
                     f"{name}: expected {len(idx)} values (one per DoF), got {len(vals)}"
                 )
-            if not all(math.isfinite(v) for v in vals):
+            if not all(map(math.isfinite, vals)):
                 raise ValueError(f"{name}: values must be finite (got NaN or infinity)")
             staged[name] = vals
-        P, S = self._P[0], self._S[0]
+        P, S = self._Pm, self._Sm  # item access on memoryviews is cheaper than on arrays
         for name, vals in staged.items():
             for i, v in zip(idx, vals, strict=True):
                 if name == "mu":
@@ -511,6 +513,15 @@ class MotorPrimitives:
         K.run_serial(self._S, self._P, self._CL, self._C, self._h, self.substeps, steps, out)
         self.t += steps * self.dt
         return out if self.batched else out[:, 0, :]
+
+    def __getstate__(self) -> dict[str, Any]:
+        state = self.__dict__.copy()  # memoryviews do not pickle: rebuilt on load
+        del state["_Pm"], state["_Sm"]
+        return state
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__dict__.update(state)
+        self._Pm, self._Sm = memoryview(self._P[0]), memoryview(self._S[0])
 
     def snapshot(self) -> dict[str, np.ndarray]:
         """A copy of the whole internal state (for reset or comparison)."""
