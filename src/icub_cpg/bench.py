@@ -113,16 +113,22 @@ def bench_physics(duration: float = 10.0, repeats: int = 3) -> dict[str, float]:
     return {"physics_only_realtime_factor": best, "physics_timestep_s": robot.model.opt.timestep}
 
 
-def bench_crawl(duration: float = 20.0) -> dict[str, float]:
-    """Full crawl (physics + controller + sensing, no video): sim s per wall s, and the share of
-    the wall time spent in the behaviour (manager + CPG), measured in the same run."""
+def bench_crawl(duration: float = 20.0, repeats: int = 3) -> dict[str, float]:
+    """Full crawl (physics + controller + sensing, no video): sim s per wall s, best of
+    ``repeats`` runs (the same trajectory each time), like the physics-only figure; and the
+    share of the wall time spent in the behaviour (manager + CPG), measured in that run."""
     from icub_cpg.behaviors.crawl import CrawlParams
     from icub_cpg.cli.crawl import crawl_once
 
     crawl_once(CrawlParams(), 1.0)  # load the jitted kernels and the model cache first
-    rec, _ = crawl_once(CrawlParams(), duration)
+    best = None
+    for _ in range(repeats):
+        rec, _ = crawl_once(CrawlParams(), duration)
+        if best is None or rec.realtime_factor > best.realtime_factor:
+            best = rec
+    assert best is not None
     return {
-        "crawl_realtime_factor": rec.realtime_factor,
-        "crawl_controller_share": rec.controller_share,
-        "crawl_fell": float(rec.fell_at_s is not None),
+        "crawl_realtime_factor": best.realtime_factor,
+        "crawl_controller_share": best.controller_share,
+        "crawl_fell": float(best.fell_at_s is not None),
     }
