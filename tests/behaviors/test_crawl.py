@@ -119,6 +119,8 @@ FIELDS = {
     "coupling": (0.0, 3.0),
     "fast_force": (0.0, 2000.0),
     "touchdown_from": (0.0, 0.5),
+    "hopf_rate": (0.1, 5000.0),
+    "max_stop_s": (0.0, 5.0),
 }
 
 

@@ -121,9 +121,12 @@ class CrawlParams:
     The gait drifts right by itself: without the hold the heading changed by -34 to -100 deg
     in 60 s (seeds 4-7).  A proportional hold alone (limit 0.131) left -8 to -31 deg after
     60 s on seeds 0-7 (2 of 8 within 10 deg); with the integral and the limits below, all
-    12 seeds 0-11 end within 10 deg (-4.2 to +9.3), with the diagonals within 0.1 cycle in
+    12 seeds 0-11 ended within 10 deg (-4.2 to +9.3), with the diagonals within 0.1 cycle in
     9 of 12 (``experiments/heading_hold.py``; heading change averaged over the last gait
-    cycle, see :func:`~icub_cpg.analysis.gait.summarize`)."""
+    cycle, see :func:`~icub_cpg.analysis.gait.summarize`).  Those figures are from
+    ``hopf_rate`` 50 and ``max_stop_s`` 0.15; with the current defaults the 12 seeds end
+    within -3.5 to +4.6 deg, never more than 11 deg off during the run, the diagonals within
+    0.05-0.08 cycle."""
     heading_integral_s: float = 15.0
     """Integral time (s) of the heading hold (0: proportional only).  The integral learns the
     input that cancels the gait's steady drift, which a proportional hold meets only with a
@@ -165,11 +168,25 @@ class CrawlParams:
     ``experiments/feedback_rules.py``) the flat distance rose from 1.95 to 2.51 m (open loop
     2.32), the 8 deg climb from 0.40 to 0.85 m, after a 3 N s push from 1.92 to 2.49 m (open
     loop 2.30), no falls."""
-    max_stop_s: float = 0.15
+    hopf_rate: float = 33.0
+    """``a`` of Eqs 9-10 (1/(rad^2 s)): how fast a limb's rhythm returns to its amplitude
+    after a perturbation, at the rate ``a m`` (``m`` = amplitude squared, rad^2), and so how
+    far the Table 1 couplings and Eq 16's transitions can move it.  With the network's
+    default 50, the feedback gait covered less ground than the open loop (10 seeds, 20 s,
+    ``experiments/feedback_rules.py``: 1.95 vs 2.32 m on the flat, 1.92 vs 2.30 m after a
+    3 N s push) and its diagonals left 0.1 cycle in 3 of 12 60 s runs
+    (``experiments/heading_hold.py``); the open loop's extra distance came from leaving the
+    trot.  With 33 (and ``max_stop_s`` 0.08) feedback and open loop both trot and cover
+    about the same (2.06 vs 2.02 m flat, 2.05 vs 2.03 m pushed), the diagonals stay within
+    0.08 cycle on all 12 seeds and the heading within 4.6 deg.  Below about 28 the crawl
+    falls (27: 2 of 10 flat runs); 30 and 33 measured alike."""
+    max_stop_s: float = 0.08
     """Longest an Eq 16 stop may hold a limb (s).  Longer waits stretch the stances they hold,
-    and the touch-measured stance follows the command less: with 0.4 the speed
-    sweep's Pearson r (speed vs touch-measured stance, seeds 0-3) was -0.85, with 0.15 it is
-    -0.91.  The price is the climb: on the 8 deg slope (10 seeds, 20 s) 0.59 m with 0.4,
+    and the touch-measured stance follows the command less, so speed tracks the commanded
+    stance less.  Speed sweep (``make report``, 20 runs), Pearson r of speed vs
+    touch-measured stance: with ``hopf_rate`` 50, 0.4 gave -0.85 and 0.15 gave -0.91; with
+    ``hopf_rate`` 30, 0.15 gave -0.82, 0.08 -0.92 and 0 (no stop at all) -0.97.  The price is
+    the climb: with ``hopf_rate`` 50 on the 8 deg slope (10 seeds, 20 s) 0.59 m with 0.4,
     0.40 m with 0.15 (open loop: -0.74 m); almost all of it is the end-of-swing wait (that
     wait alone at 0.4 climbed 0.59 m, but one flat run of 10 fell and r was -0.88)."""
     contact_on_n: float = 10.0
@@ -192,6 +209,7 @@ class CrawlParams:
         _check("max_stop_s", self.max_stop_s, 0.0, 5.0)
         _check("touchdown_from", self.touchdown_from, 0.0, 0.5)
         _check("fast_force", self.fast_force, 0.0, 2000.0)
+        _check("hopf_rate", self.hopf_rate, 0.1, 5000.0)
         _check("ramp_s", self.ramp_s, 0.0, 30.0)
         _check("heading_gain", self.heading_gain, 0.0, 5.0)
         _check("heading_limit", self.heading_limit, 0.0, 0.5)
@@ -337,6 +355,7 @@ class Crawler:
             goal=goal,
             restart=restart,
             F=p.fast_force,
+            a=p.hopf_rate,
         )
 
     def with_changes(self, **changes: float | bool) -> CrawlParams:
