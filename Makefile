@@ -31,7 +31,7 @@ bench: $(STAMP)
 	$(BIN)/icub-cpg bench
 
 figures: $(STAMP)
-	mkdir -p docs/figures
+	mkdir -p docs/figures out
 	for f in primitives swing-stance feedback trot infant-features; do \
 		$(BIN)/icub-cpg figure $$f --out docs/figures/$$f.png || exit 1; \
 	done
