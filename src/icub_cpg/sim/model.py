@@ -66,8 +66,8 @@ above), noslip (stops creep too but costs ~40 %).
   left-handed (across = normal x along), so the quaternion it becomes turns the pads 58-75
   deg away from facing the floor, and on the shins' capsules the face is snapped to one of
   two arbitrary radial axes, so the knee pads differ between the legs; this asymmetry is the
-  crawl's right drift (``experiments/symmetric_model.py``; the fix is on the branch
-  ``model-pad-fix``).  The model has no MuJoCo ``touch`` sensors: the Robot backend
+  crawl's right drift (``experiments/symmetric_model.py``; a corrected builder was tried,
+  and the gait needs a new search on it, see the README).  The model has no MuJoCo ``touch`` sensors: the Robot backend
   (``sim/robot.py``, :class:`TouchReader`) reports as each limb's touch the ground reaction
   of the whole hand or shin, pad included, because in the crawling posture a loaded hand
   also meets the ground with its edge, where a pad-sized touch sensor read 0 N (earlier
