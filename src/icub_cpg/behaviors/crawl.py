@@ -51,6 +51,7 @@ _TORSO_ROLL = CRAWL_DOFS.index("torso_roll")
 SIGN = np.ones(len(CRAWL_DOFS))
 SIGN[[8, 12]] = -1.0  # hip pitch = -x: swing (x decreasing) moves the knee forward
 _OTHER_PAIR = {0: (1, 2), 1: (0, 3), 2: (0, 3), 3: (1, 2)}  # limbs of the other diagonal pair
+_TWO_PI = 2.0 * math.pi
 
 
 TURN_START_S = 3.0  # a commanded turn starts this long after crawling starts ...
@@ -415,35 +416,39 @@ class Crawler:
         z = self._z[_PS].tolist()
         contact = self._contacts(reading)
         believed = [False] * 4
+        # the per-limb lists, bound once (this runs every control tick)
+        silent_s, distrust, was_stance = self._no_contact_stance, self._distrust, self._was_stance
+        lifted, landed, stop_time = self._lifted, self._landed, self._stop_time
         for i in range(4):
             stance = z[i] < 0.0
             c = contact[i]
             # a pad silent through a whole stance is distrusted until it reads contact again
-            silent = self._no_contact_stance[i] + dt if stance and not c else 0.0
-            self._no_contact_stance[i] = silent
-            self._distrust[i] = (self._distrust[i] or silent > p.stance_s) and not c
-            b = stance if self._distrust[i] else c
+            silent = silent_s[i] + dt if stance and not c else 0.0
+            silent_s[i] = silent
+            distrust[i] = (distrust[i] or silent > p.stance_s) and not c
+            b = stance if distrust[i] else c
             believed[i] = b
-            new_phase = stance != self._was_stance[i]
-            self._was_stance[i] = stance
-            self._lifted[i] = (self._lifted[i] and not new_phase) or (not stance and not b)
-            self._landed[i] = (self._landed[i] and not new_phase) or (stance and b)
+            new_phase = stance != was_stance[i]
+            was_stance[i] = stance
+            lifted[i] = (lifted[i] and not new_phase) or (not stance and not b)
+            landed[i] = (landed[i] and not new_phase) or (stance and b)
         modes = [NONE] * 4
         if p.feedback:
+            swing_end_stop, late_swing, max_stop = p.swing_end_stop, p.touchdown_from, p.max_stop_s
+            amp = self._amp
             for i, (ja, jb) in _OTHER_PAIR.items():
                 b = believed[i]
-                phase = math.atan2(z[i], x_rel[i]) / (2.0 * math.pi) % 1.0
+                xi, zi = x_rel[i], z[i]
+                phase = math.atan2(zi, xi) / _TWO_PI % 1.0
                 support = believed[ja] and believed[jb]
-                touchdown, lost = b and self._lifted[i], not b and self._landed[i]
-                m = eq16_mode(phase, b, support, touchdown, lost,
-                              stop_at_swing_end=p.swing_end_stop,
-                              late_swing=p.touchdown_from)  # fmt: skip
+                m = eq16_mode(phase, b, support, b and lifted[i], not b and landed[i], 0.05,
+                              swing_end_stop, late_swing)  # fmt: skip
                 # feedback shapes a rhythm on its limit cycle; it must not stop one starting
-                if math.hypot(x_rel[i], z[i]) < 0.7 * self._amp[i] or self._distrust[i]:
+                if math.hypot(xi, zi) < 0.7 * amp[i] or distrust[i]:
                     m = NONE  # (and a faulty pad's limb runs open loop)
-                held = self._stop_time[i] + dt if m == STOP else 0.0
-                self._stop_time[i] = held
-                modes[i] = NONE if held > p.max_stop_s else m
+                held = stop_time[i] + dt if m == STOP else 0.0
+                stop_time[i] = held
+                modes[i] = NONE if held > max_stop else m
         if modes != self._sent_modes:  # re-send only on a change
             all_modes = np.zeros(len(CRAWL_DOFS), int)
             all_modes[_PS] = modes
