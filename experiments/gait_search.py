@@ -18,6 +18,9 @@ of a wide search that meet every target, and the nearest misses.
     .venv/bin/python experiments/gait_search.py --candidates 100 --out search.jsonl [--scale 0.05] \
         [--base '{"touchdown_from": 0.3}' | --around search.jsonl:17] [--screen wide]
     .venv/bin/python experiments/gait_search.py --rank search.jsonl
+
+With ``ICUB_CPG_PADS=facing`` in the environment the candidates crawl on the model with the
+touch pads facing the floor (``sim.model.pad_mode``) instead of the legacy pads.
 """
 
 from __future__ import annotations
@@ -35,7 +38,7 @@ PARAM_RANGES = {
     "lift_elbow": (0.3, 1.2), "lift_shoulder_roll": (0.0, 0.5), "lift_hip_roll": (-0.5, 0.0),
     "coupling": (0.6, 2.0), "arm_lead": (0.05, 0.3), "heading_gain": (0.3, 2.0),
     "heading_limit": (0.1, 0.3), "turn_ratio_gain": (-1.2, 0.0), "turn_roll_gain": (-1.0, 0.0),
-    "touchdown_from": (0.25, 0.4),
+    "touchdown_from": (0.25, 0.4), "hopf_rate": (25.0, 60.0), "max_stop_s": (0.0, 0.3),
 }  # fmt: skip
 POSTURE_RANGES = {
     "torso_pitch": (0.0, 0.3), "shoulder_pitch": (-1.0, -0.75), "shoulder_roll": (0.2, 0.55),

@@ -212,3 +212,40 @@ def test_warm_cache_is_fast():
     t0 = time.perf_counter()
     build_model("iCubGazeboV2_5")
     assert time.perf_counter() - t0 < 1.0
+
+
+def _pad_tilt_deg(model) -> dict[str, float]:
+    """Angle (deg) between each pad's outward normal and world down at the pads' reference
+    posture."""
+    from icub_cpg.sim.model import ALL_FOURS_ROOT_QUAT, PAD_REFERENCE_POSTURE, _set_qpos
+
+    d = mujoco.MjData(model)
+    _set_qpos(model, d, PAD_REFERENCE_POSTURE, ALL_FOURS_ROOT_QUAT)
+    mujoco.mj_kinematics(model, d)
+    out = {}
+    for limb in LIMBS:
+        normal = d.geom_xmat[model.geom(f"pad_{limb}").id].reshape(3, 3)[:, 2]
+        out[limb] = float(np.degrees(np.arccos(-normal[2])))
+    return out
+
+
+def test_facing_pads_face_the_floor_alike_on_both_sides(monkeypatch):
+    monkeypatch.setenv("ICUB_CPG_PADS", "facing")
+    tilt = _pad_tilt_deg(build_model("iCubGazeboV2_5", use_cache=False))
+    # the palm box's face nearest to facing down; the shin pads lie along the inclined shin
+    assert tilt["left_arm"] < 10 and tilt["right_arm"] < 10
+    assert tilt["left_leg"] < 40 and tilt["right_leg"] < 40
+    assert abs(tilt["left_arm"] - tilt["right_arm"]) < 1.0
+    assert abs(tilt["left_leg"] - tilt["right_leg"]) < 1.0
+    # the legacy pads (the default) are the ones the crawl was tuned on: far from facing down
+    monkeypatch.setenv("ICUB_CPG_PADS", "legacy")
+    legacy = _pad_tilt_deg(build_model("iCubGazeboV2_5", use_cache=False))
+    assert min(legacy.values()) > 50
+
+
+def test_bad_pad_mode_names_the_variable(monkeypatch):
+    from icub_cpg.sim.model import model_key
+
+    monkeypatch.setenv("ICUB_CPG_PADS", "sideways")
+    with pytest.raises(ValueError, match=r"^ICUB_CPG_PADS:"):
+        model_key("iCubGazeboV2_5")

@@ -105,6 +105,7 @@ __all__ = [
     "build_model",
     "cache_dir",
     "model_key",
+    "pad_mode",
     "robot_spec",
     "urdf_path",
 ]
@@ -126,6 +127,7 @@ _PAD_BODY = {
 HAND_PAD_SIZE = (0.05, 0.08)  # across palm, along fingers [m]
 KNEE_PAD_SIZE = (0.02, 0.17)  # across shin, along shin [m]
 PAD_THICKNESS = 0.01
+PAD_MODES = ("legacy", "facing")
 
 # The all-fours posture the robot is placed in (rad); within the URDF limits.
 ALL_FOURS_POSTURE: dict[str, float] = dict(POSTURES["all_fours"])
@@ -369,6 +371,7 @@ def _build_spec(name: str) -> tuple[mujoco.MjSpec, dict]:
 
     # --- touch pads: face is the one pointing down in the all-fours posture (meant to be:
     # the frame below is left-handed, see the module docstring)
+    facing = pad_mode() == "facing"
     model1 = spec.compile()
     data1 = mujoco.MjData(model1)
     _set_qpos(model1, data1, PAD_REFERENCE_POSTURE, ALL_FOURS_ROOT_QUAT)
@@ -386,19 +389,30 @@ def _build_spec(name: str) -> tuple[mujoco.MjSpec, dict]:
         else:
             half_ext = gsize.copy()
         local_down = gmat.T @ down  # in primitive frame
-        n_ax = int(np.argmax(np.abs(local_down)))
-        n_sign = np.sign(local_down[n_ax])
-        normal = gmat[:, n_ax] * n_sign  # body frame outward normal of the pad face
         across, along = HAND_PAD_SIZE if limb.endswith("arm") else KNEE_PAD_SIZE
+        capsule = model1.geom_type[cg] == mujoco.mjtGeom.mjGEOM_CAPSULE
+        if facing and capsule:
+            # a capsule (the shins) has no faces: the pad lies on the side that points down,
+            # i.e. world down with its component along the capsule axis (geom z) removed
+            radial = np.array([local_down[0], local_down[1], 0.0])
+            normal = gmat @ (radial / np.linalg.norm(radial))
+            depth, along_ax = float(gsize[0]), 2
+        else:
+            n_ax = int(np.argmax(np.abs(local_down)))  # the face nearest to facing down
+            normal = gmat[:, n_ax] * np.sign(local_down[n_ax])  # outward, body frame
+            depth = float(half_ext[n_ax])
+            along_ax = max((i for i in range(3) if i != n_ax), key=lambda i: half_ext[i])
         # pad runs along the longest in-plane axis of the primitive (fingers / shin), pushed to
         # the end nearest the body origin (wrist for the palm, knee for the shin)
-        along_ax = max((i for i in range(3) if i != n_ax), key=lambda i: half_ext[i])
         along_dir = gmat[:, along_ax]
         if np.dot(along_dir, -gpos) < 0:
             along_dir = -along_dir
         shift = max(half_ext[along_ax] - along / 2, 0.0)
-        center = gpos + normal * half_ext[n_ax] + along_dir * shift
-        across_dir = np.cross(normal, along_dir)
+        center = gpos + normal * depth + along_dir * shift
+        if facing:  # (across, along, normal) right-handed: the pad's z is its normal
+            across_dir = np.cross(along_dir, normal)
+        else:  # the original, left-handed frame (see the module docstring)
+            across_dir = np.cross(normal, along_dir)
         pad_rot = np.column_stack([across_dir, along_dir, normal])
         pquat = _mat2quat(pad_rot)
         pad_center = center + normal * (PAD_THICKNESS / 2 - 0.002)
@@ -472,8 +486,23 @@ def _build_spec(name: str) -> tuple[mujoco.MjSpec, dict]:
     return spec, report
 
 
+def pad_mode() -> str:
+    """How the touch pads are placed: ``$ICUB_CPG_PADS``, ``legacy`` (default) or ``facing``.
+
+    ``legacy`` is the builder the crawl's gains were tuned on (pads in a left-handed frame,
+    not facing the floor); ``facing`` puts each pad, in a right-handed frame, on the side of
+    its hand or shin that points down in ``PAD_REFERENCE_POSTURE``, the same on both sides.
+    """
+    mode = os.environ.get("ICUB_CPG_PADS", "legacy") or "legacy"
+    if mode not in PAD_MODES:
+        raise ValueError(f"ICUB_CPG_PADS: expected one of {', '.join(PAD_MODES)}, got {mode!r}")
+    return mode
+
+
 def _cache_key(name: str) -> str:
     h = hashlib.sha256()
+    if pad_mode() != "legacy":  # (legacy keys stay what they were)
+        h.update(pad_mode().encode())
     h.update(urdf_path(name).read_bytes())
     h.update(str(urdf_path(name)).encode())
     h.update(BUILDER_VERSION.encode())
