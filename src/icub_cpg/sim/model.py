@@ -66,12 +66,12 @@ above), noslip (stops creep too but costs ~40 %).
   left-handed (across = normal x along), so the quaternion it becomes turns the pads 58-75
   deg away from facing the floor, and on the shins' capsules the face is snapped to one of
   two arbitrary radial axes, so the knee pads differ between the legs; this asymmetry is the
-  crawl's right drift (``experiments/symmetric_model.py``; a corrected builder was tried,
-  and the gait needs a new search on it, see the README).  The model has no MuJoCo
-  ``touch`` sensors: the Robot backend (``sim/robot.py``, :class:`TouchReader`) reports as
-  each limb's touch the ground reaction of the whole hand or shin, pad included, because in
-  the crawling posture a loaded hand also meets the ground with its edge, where a pad-sized
-  touch sensor read 0 N (earlier builds had one).
+  crawl's right drift (``experiments/symmetric_model.py``).  ``ICUB_CPG_PADS=facing``
+  builds them right (:func:`pad_mode`); the gait needs a new search on it (README).  The
+  model has no MuJoCo ``touch`` sensors: the Robot backend (``sim/robot.py``,
+  :class:`TouchReader`) reports as each limb's touch the ground reaction of the whole hand
+  or shin, pad included, because in the crawling posture a loaded hand also meets the
+  ground with its edge, where a pad-sized touch sensor read 0 N (earlier builds had one).
 * Cameras: the URDF has no eye links (``head_without_eyes`` configuration), so ``left_eye`` and
   ``right_eye`` are attached to the ``head`` link, 0.034 m left/right of the mid-plane (iCub eye
   baseline 68 mm), 0.10 m above the head frame origin, just in front of the face, looking
@@ -369,8 +369,8 @@ def _build_spec(name: str) -> tuple[mujoco.MjSpec, dict]:
         a.forcerange = [-frc, frc]
         a.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
 
-    # --- touch pads: face is the one pointing down in the all-fours posture (meant to be:
-    # the frame below is left-handed, see the module docstring)
+    # --- touch pads: on the side pointing down in the reference posture (with the legacy
+    # pads only meant to be: their frame is left-handed, see the module docstring)
     facing = pad_mode() == "facing"
     model1 = spec.compile()
     data1 = mujoco.MjData(model1)
