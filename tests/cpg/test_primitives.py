@@ -450,6 +450,19 @@ def test_a_pickled_network_runs_and_set_dofs_changes_only_the_copy() -> None:
     assert b._P[0, K.AMP, 1] == pytest.approx(0.3)  # the derived amplitude row
 
 
+def test_set_dofs_with_a_tuple_twice_equals_a_list() -> None:
+    """The second call with the same tuple of DoFs skips the index check: same effect."""
+    a, b = MotorPrimitives(n=4, dt=0.01), MotorPrimitives(n=4, dt=0.01)
+    for k in range(2):
+        a.set_dofs([1, 3], mu=[0.04 + k, 0.09], slave_gain=[0.5, k])
+        b.set_dofs((1, 3), mu=[0.04 + k, 0.09], slave_gain=[0.5, k])
+        assert np.array_equal(a._P, b._P) and np.array_equal(a._S, b._S)
+    with pytest.raises(ValueError, match=r"^dofs:"):
+        b.set_dofs((1, 4), mu=[0.04, 0.04])
+    with pytest.raises(ValueError, match=r"^dofs:"):
+        b.set_dofs((1, 4), mu=[0.04, 0.04])  # a bad tuple is never remembered
+
+
 def test_set_dofs_rejects_bad_input_and_changes_nothing() -> None:
     mp = MotorPrimitives(n=3)
     before = mp._P.copy()

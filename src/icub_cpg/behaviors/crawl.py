@@ -45,9 +45,10 @@ _PS = slice(0, 13, 4)  # the same, as a slice (views instead of copies)
 # Eq 15 slaves: shoulder roll and elbow of each arm, hip roll of each leg, and their limbs
 _SLAVE_DOF = np.array([1, 3, 5, 7, 9, 13])
 _SLAVE_LIMB = np.array([0, 0, 1, 1, 2, 3])
-_SLAVE_DOF_L, _SLAVE_LIMB_L = _SLAVE_DOF.tolist(), _SLAVE_LIMB.tolist()  # plain-Python forms
-_STEER_DOFS = list(PITCH)
+_SLAVE_DOF_L, _SLAVE_LIMB_L = tuple(_SLAVE_DOF.tolist()), _SLAVE_LIMB.tolist()  # plain Python
+_STEER_DOFS = tuple(PITCH)
 _TORSO_ROLL = CRAWL_DOFS.index("torso_roll")
+_TORSO_ROLL_DOFS = (_TORSO_ROLL,)
 SIGN = np.ones(len(CRAWL_DOFS))
 SIGN[[8, 12]] = -1.0  # hip pitch = -x: swing (x decreasing) moves the knee forward
 _OTHER_PAIR = {0: (1, 2), 1: (0, 3), 2: (0, 3), 3: (1, 2)}  # limbs of the other diagonal pair
@@ -337,7 +338,7 @@ class Crawler:
         if steer:
             self.mp.set_dofs(_STEER_DOFS, mu=mu4)
             self.mp.set_dofs(_SLAVE_DOF_L, slave_gain=gains)
-            self.mp.set_dofs([_TORSO_ROLL], goal=[roll], restart=restart)
+            self.mp.set_dofs(_TORSO_ROLL_DOFS, goal=[roll], restart=restart)
             return
         mu = np.full(n, -1.0)
         mu[_PS] = mu4

@@ -184,6 +184,7 @@ class MotorPrimitives:
         self._S = K.empty_state(B, self.n)
         self._P = np.zeros((B, K.NP, self.n))
         self._Pm, self._Sm = memoryview(self._P[0]), memoryview(self._S[0])  # for set_dofs
+        self._checked_dofs: set[tuple[int, ...]] = set()
         self._CL = np.zeros((B, K.NCL))
         self._CL[:, K.CX] = 1.0
         self._CL[:, K.COM] = DEFAULTS["omega_swing"]
@@ -327,10 +328,17 @@ class MotorPrimitives:
         of entries every control tick.  Validated before anything changes."""
         if self.batched:
             raise ValueError("set_dofs: only for an unbatched network (use set)")
-        # map() rather than generators: this runs a few times per control tick
-        idx = list(map(int, dofs))
-        if idx and (min(idx) < 0 or max(idx) >= self.n):
-            raise ValueError(f"dofs: expected indices in [0, {self.n}), got {list(dofs)!r}")
+        # map() rather than generators: this runs a few times per control tick; a tuple of
+        # DoFs already checked is not checked again
+        if type(dofs) is tuple and dofs in self._checked_dofs:
+            idx = dofs
+        else:
+            idx = list(map(int, dofs))
+            if idx and (min(idx) < 0 or max(idx) >= self.n):
+                raise ValueError(f"dofs: expected indices in [0, {self.n}), got {list(dofs)!r}")
+            ints = type(dofs) is tuple and all(type(i) is int for i in dofs)
+            if ints and len(self._checked_dofs) < 64:
+                self._checked_dofs.add(dofs)
         staged: dict[str, list[float]] = {}
         for name, values in params.items():
             if name not in self._DOF_PARAMS:
