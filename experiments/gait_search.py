@@ -36,8 +36,8 @@ from typing import Any
 PARAM_RANGES = {
     "stance_s": (0.45, 1.1), "swing_s": (0.3, 0.6), "step_amplitude": (0.2, 0.45),
     "lift_elbow": (0.3, 1.2), "lift_shoulder_roll": (0.0, 0.5), "lift_hip_roll": (-0.5, 0.0),
-    "coupling": (0.6, 2.0), "arm_lead": (0.05, 0.3), "heading_gain": (0.3, 2.0),
-    "heading_limit": (0.1, 0.3), "turn_ratio_gain": (-1.2, 0.0), "turn_roll_gain": (-1.0, 0.0),
+    "coupling": (0.6, 2.0), "arm_lead": (-0.1, 0.3), "heading_gain": (0.3, 2.0),
+    "heading_limit": (0.1, 0.3), "turn_ratio_gain": (-1.2, 1.2), "turn_roll_gain": (-1.0, 1.0),
     "touchdown_from": (0.25, 0.4), "hopf_rate": (25.0, 60.0), "max_stop_s": (0.0, 0.3),
 }  # fmt: skip
 POSTURE_RANGES = {
