@@ -121,12 +121,8 @@ def bench_crawl(duration: float = 20.0, repeats: int = 3) -> dict[str, float]:
     from icub_cpg.cli.crawl import crawl_once
 
     crawl_once(CrawlParams(), 1.0)  # load the jitted kernels and the model cache first
-    best = None
-    for _ in range(repeats):
-        rec, _ = crawl_once(CrawlParams(), duration)
-        if best is None or rec.realtime_factor > best.realtime_factor:
-            best = rec
-    assert best is not None
+    runs = [crawl_once(CrawlParams(), duration)[0] for _ in range(repeats)]
+    best = max(runs, key=lambda rec: rec.realtime_factor)
     return {
         "crawl_realtime_factor": best.realtime_factor,
         "crawl_controller_share": best.controller_share,

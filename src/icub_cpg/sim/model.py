@@ -501,8 +501,9 @@ def pad_mode() -> str:
 
 def _cache_key(name: str) -> str:
     h = hashlib.sha256()
-    if pad_mode() != "legacy":  # (legacy keys stay what they were)
-        h.update(pad_mode().encode())
+    pads = pad_mode()
+    if pads != "legacy":  # (legacy keys stay what they were)
+        h.update(pads.encode())
     h.update(urdf_path(name).read_bytes())
     h.update(str(urdf_path(name)).encode())
     h.update(BUILDER_VERSION.encode())
