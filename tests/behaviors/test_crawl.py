@@ -79,14 +79,45 @@ def test_heading_hold_integrates_unless_a_pad_is_faulty(fault: bool) -> None:
         assert k * 0.01 == pytest.approx(expect_s, rel=0.1)
 
 
-def test_feedback_climbs_the_slope_the_open_loop_slides_down() -> None:
-    # 8 deg uphill, 20 s: with touch feedback the robot climbs; open loop it slips back
+def test_feedback_climbs_the_slope_the_open_loop_does_not() -> None:
+    # 8 deg uphill, 20 s: with touch feedback the robot climbs and keeps its heading (the
+    # roll steering reversed for the incline); open loop it turns across the slope and stays
     closed, _ = crawl_once(CrawlParams(feedback=True), 20.0, world=Slope(8.0), seed=0)
     opened, _ = crawl_once(CrawlParams(feedback=False), 20.0, world=Slope(8.0), seed=0)
     assert closed.fell_at_s is None
-    up, down = summary(closed)["distance_m"], summary(opened)["distance_m"]
-    assert up > 0.2  # climbs (0.38 m on this seed; 0.40 m on average over 10 seeds)
-    assert down < 0.0  # slides back
+    up, flat = summary(closed), summary(opened)
+    assert up["distance_m"] > 1.0  # 1.31 m on this seed; 1.30 m over seeds 20-39
+    assert abs(up["heading_change_deg"]) < 20.0  # -8 deg on this seed
+    assert flat["distance_m"] < 0.3  # 0.02 m, after turning 135 deg
+
+
+@pytest.mark.parametrize(("degrees", "scale"), [(0.0, 1.0), (8.0, -0.5)])
+def test_the_crawler_estimates_the_incline_it_crawls_on(degrees: float, scale: float) -> None:
+    # from the kinematics, the base orientation and the limbs on the ground (5 s of crawl)
+    world = Slope(degrees) if degrees else None
+    _, crawler = crawl_once(CrawlParams(), 5.0, world=world, seed=0)
+    assert len(crawler.incline_log) >= 10  # all four limbs down often enough to sample
+    estimates = [v for _, v in crawler.incline_log]
+    assert max(abs(v - degrees) for v in estimates) < 1.0  # 0.43 / 8.51 deg at the end
+    assert crawler.roll_scale == scale
+
+
+def test_the_roll_steering_gain_follows_the_incline() -> None:
+    from icub_cpg.behaviors.crawl import INCLINE_DEAD_DEG, ROLL_SCALE_MIN
+
+    crawler = Crawler(CrawlParams(roll_reversal_deg=3.8))
+    mid = (INCLINE_DEAD_DEG + 3.8) / 2
+    for deg, want in [(-8.0, 1.0), (0.0, 1.0), (INCLINE_DEAD_DEG, 1.0), (mid, 0.5), (3.8, 0.0),
+                      (6.0, ROLL_SCALE_MIN), (20.0, ROLL_SCALE_MIN)]:  # fmt: skip
+        assert crawler._roll_scale_for(math.radians(deg)) == pytest.approx(want), deg
+    off = Crawler(CrawlParams(roll_reversal_deg=0.0))
+    assert off._roll_scale_for(math.radians(8.0)) == 1.0
+
+
+@pytest.mark.parametrize("value", [0.5, 1.5, -1.0, 31.0, math.nan])
+def test_a_roll_reversal_inside_the_dead_zone_or_out_of_range_is_refused(value: float) -> None:
+    with pytest.raises(ValueError, match="roll_reversal_deg"):
+        CrawlParams(roll_reversal_deg=value)
 
 
 def test_touch_fault_on_the_left_arm_is_survived() -> None:

@@ -104,3 +104,20 @@ def test_kinematics_matches_the_simulated_pose() -> None:
 def test_bad_command_shape_is_refused() -> None:
     with pytest.raises(ValueError, match=r"^targets:"):
         SimRobot().command(np.zeros(5))
+
+
+@pytest.mark.parametrize("degrees", [0.0, 8.0])
+def test_the_ground_points_lie_on_the_floor_on_all_fours(degrees: float) -> None:
+    # robot.icub.GROUND_POINTS (used by the crawler's incline estimate), settled on all fours
+    from icub_cpg.robot.icub import GROUND_POINTS
+    from icub_cpg.sim.worlds import Slope, floor_normal
+
+    robot = SimRobot(world=Slope(degrees), seed=0)
+    reading = robot.read()
+    m, d = robot.model, robot.data
+    rot = d.xmat[m.body("root_link").id].reshape(3, 3)
+    normal, floor = floor_normal(m), m.geom_pos[robot.info.floor_geom]
+    for limb, (frame, offset) in GROUND_POINTS.items():
+        local = robot.kinematics.point(reading.q, frame, np.array(offset))
+        height = float(normal @ (rot @ local + reading.base_pos - floor))
+        assert abs(height) < 0.01, (limb, height)  # 4 mm or less on the flat

@@ -17,7 +17,9 @@ Manager:
   amplitude follows from the hip amplitude through forward kinematics so that hands and knees
   cover the same distance (the seed's coherence rule).
 * Turning (``turn`` rad, positive = left): torso roll and the left/right amplitude ratio, both
-  ramped while crawling.
+  ramped while crawling.  Uphill the torso roll turns the robot the other way (measured), so
+  its gain follows the incline the crawler estimates from its kinematics, the base
+  orientation and which limbs touch the ground (``roll_reversal_deg``).
 * Touch feedback (Eq 16) from the hand and knee pads, every control tick: at the end of
   stance a limb whose other diagonal pair is not on the ground waits (stop); a limb that lost
   contact late in stance swings now (fast); a limb that touches down in the second half of
@@ -37,7 +39,7 @@ import numpy as np
 
 from icub_cpg.cpg import TROT, MotorPrimitives, embed
 from icub_cpg.cpg.feedback import NONE, STOP, eq16_mode
-from icub_cpg.robot.icub import CRAWL_DOFS, JOINT_NAMES, LIMBS, posture_vector
+from icub_cpg.robot.icub import CRAWL_DOFS, GROUND_POINTS, JOINT_NAMES, LIMBS, posture_vector
 from icub_cpg.robot.protocol import Reading, Robot
 
 PITCH = (0, 4, 8, 12)  # pitch oscillators of left_arm, right_arm, left_leg, right_leg
@@ -58,6 +60,10 @@ _TWO_PI = 2.0 * math.pi
 TURN_START_S = 3.0  # a commanded turn starts this long after crawling starts ...
 TURN_RAMP_S = 2.0  # ... and grows to its full value over this time
 SELF_CHECK_S = 0.3  # the pads are checked for load during the first 0.3 s of a crawl
+INCLINE_EVERY = 10  # control ticks between two estimates of the incline ...
+INCLINE_TAU_S = 1.0  # ... which are low-pass filtered with this time constant
+INCLINE_DEAD_DEG = 1.5  # below this estimated incline (deg) the torso roll keeps its gain
+ROLL_SCALE_MIN = -0.5  # the reversed roll's largest share (see CrawlParams.roll_reversal_deg)
 
 
 def heading(quat: np.ndarray) -> float:
@@ -110,10 +116,21 @@ class CrawlParams:
     is within the run-to-run spread (``experiments/steering_sign.py``: +0.176 gave -13.6 and
     +7.4 deg, -0.176 gave -29.8 and +1.9); the torso roll does the steering."""
     turn_roll_gain: float = -0.737
-    """Torso roll (rad) per rad of turn.  Negative: measured in this posture, a positive
-    torso roll turns the robot right (``experiments/steering_sign.py``, ``turn = +0.3``,
-    seeds 0-1, 30 s, no step ratio: gain +0.737 gave -62.5 and -38.6 deg, -0.737 gave +27.1
-    and +35.6)."""
+    """Torso roll (rad) per rad of turn on level ground.  Negative: measured in this posture, a
+    positive torso roll turns the robot right (``experiments/steering_sign.py``, ``turn =
+    +0.3``, seeds 0-1, 30 s, no step ratio: gain +0.737 gave -62.5 and -38.6 deg, -0.737 gave
+    +27.1 and +35.6).  Uphill the sign reverses (``roll_reversal_deg``)."""
+    roll_reversal_deg: float = 3.8
+    """Uphill incline (deg) at which the torso roll stops steering; beyond it a roll turns the
+    robot the other way.  Measured with the gains above, ``turn = +0.3``, 20 s, seeds 0-3
+    (``experiments/slope_steering.py``): the heading changed by +1 to +31 deg at 2 deg, -4 to
+    +12 at 4, -21 to -9 at 6 and -78 to -22 at 8 deg (and +30 to +38 on the level, 30 s); a
+    line through the means crosses zero at 3.8 deg.  The crawler scales the roll's gain by
+    1 up to ``INCLINE_DEAD_DEG`` (1.5 deg) of estimated incline, then linearly down to 0 at
+    this incline and on to -1, where it stays (``Crawler.roll_scale``).  Without it the
+    heading hold steered the wrong way on the 8 deg slope: the robot turned 86 deg on average
+    and climbed 0.51 m in 20 s (20 seeds).  Downhill (-4 and -8 deg) the roll keeps its level
+    sign.  0 disables the schedule."""
     ramp_s: float = 0.0
     """Time (s) over which the step amplitude grows from 0 when crawling starts.  Without it
     a crawl with a 0.8 s stance fell at 2.1 and 2.2 s (seeds 0, 1); with 3 s both ran 20 s.
@@ -219,6 +236,10 @@ class CrawlParams:
         _check("heading_limit_fault", self.heading_limit_fault, 0.0, 0.5)
         _check("contact_on_n", self.contact_on_n, 0.1, 500.0)
         _check("contact_off_n", self.contact_off_n, 0.0, self.contact_on_n)
+        _check("roll_reversal_deg", self.roll_reversal_deg, 0.0, 30.0)
+        if 0.0 < self.roll_reversal_deg <= INCLINE_DEAD_DEG:
+            raise ValueError(f"roll_reversal_deg: expected 0 (off) or more than "
+                             f"{INCLINE_DEAD_DEG:g}, got {self.roll_reversal_deg!r}")  # fmt: skip
 
 
 class Crawler:
@@ -247,6 +268,13 @@ class Crawler:
         self._heading0: float | None = None
         self._ramp = 1.0
         self._turn_now = 0.0
+        self._kin = None
+        self._incline = 0.0  # estimated uphill incline of the ground (rad)
+        self.roll_scale = 1.0
+        """The torso roll's share of the steering now (1 on level ground; see
+        ``CrawlParams.roll_reversal_deg``)."""
+        self.incline_log: list[tuple[float, float]] = []  # (time s, estimated incline deg)
+        self._tick = 0
 
     # ------------------------------------------------------------------ set-up
     def start(self, robot: Robot, reading: Reading) -> None:
@@ -276,6 +304,13 @@ class Crawler:
         self.faulty_at_start: list[str] = []
         self._heading0 = heading(reading.base_quat) if reading.base_quat is not None else None
         self._err_int = 0.0  # time integral of the heading error (rad s)
+        # the crawl starts on all fours: every limb is on the ground, both sides give a sample
+        self._kin = getattr(robot, "kinematics", None)
+        self._tick = 0
+        self.incline_log = []
+        first = self._incline_sample(reading, [True] * 4)
+        self._incline = first if first is not None else 0.0
+        self.roll_scale = self._roll_scale_for(self._incline)
         self._ramp = 0.0 if self.params.ramp_s > 0 else 1.0
         self._apply(self.params, 0.0)  # a commanded turn is eased in by _steer
         # start in trot on a small orbit (10 % of the amplitude, so the output barely moves):
@@ -333,7 +368,7 @@ class Crawler:
         # with their shoulder pitch, legs the hip roll with their hip pitch
         lift = [p.lift_shoulder_roll, p.lift_elbow] * 2 + [p.lift_hip_roll] * 2
         gains = [g / max(amps[k], 1e-3) for g, k in zip(lift, _SLAVE_LIMB_L, strict=True)]
-        roll = float(self._goal0[_TORSO_ROLL]) + p.turn_roll_gain * turn
+        roll = float(self._goal0[_TORSO_ROLL]) + p.turn_roll_gain * self.roll_scale * turn
         self._amp = [math.sqrt(max(m, 0.0)) for m in mu4]
         if steer:
             self.mp.set_dofs(_STEER_DOFS, mu=mu4)
@@ -402,11 +437,58 @@ class Crawler:
                 u -= k_int * self._err_int
             turn = min(max(u, -limit), limit)
             turn = round(turn, 2)  # re-send only on a 0.01 rad change
+        scale = self._roll_scale_for(self._incline)
         if ramp != self._ramp:
             self._ramp = ramp
+            self.roll_scale = scale
             self._apply(p, self._turn_now)
-        elif turn != self._turn_now:  # steering: torso roll goal (no restart) and amplitudes
+        elif turn != self._turn_now or scale != self.roll_scale:
+            # steering: torso roll goal (no restart) and amplitudes
+            self.roll_scale = scale
             self._apply(p, turn, restart=p.heading_restart, steer=True)
+
+    @property
+    def incline_deg(self) -> float:
+        """The estimated uphill incline (deg) of the ground along the crawling direction."""
+        return math.degrees(self._incline)
+
+    def _roll_scale_for(self, incline: float) -> float:
+        """The torso roll's gain factor at an estimated incline (rad), in steps of 0.05."""
+        zero = self.params.roll_reversal_deg
+        deg = math.degrees(incline)
+        if zero <= 0.0 or deg <= INCLINE_DEAD_DEG:
+            return 1.0
+        s = max(ROLL_SCALE_MIN, 1.0 - (deg - INCLINE_DEAD_DEG) / (zero - INCLINE_DEAD_DEG))
+        return round(s * 20.0) / 20.0
+
+    def _incline_sample(self, reading: Reading, on: list[bool]) -> float | None:
+        """Incline (rad, uphill positive) of the lines from knee to hand, along the crawling
+        direction, averaged over both sides, when all four limbs are on the ground (``on``, in
+        LIMBS order); None otherwise or without kinematics or base orientation.  (From one side
+        alone, a 40 N s push read 13 deg on the flat: a tipping limb is not on its ground point.)"""
+        kin, quat = self._kin, reading.base_quat
+        if kin is None or quat is None or not all(on):
+            return None
+        w, x, y, z = quat.tolist() if isinstance(quat, np.ndarray) else map(float, quat)
+        # rotation root -> world, as rows
+        r0 = (1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y))
+        r1 = (2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x))
+        r2 = (2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y))
+        fx, fy = -r0[0], -r1[0]  # the crawling direction: the root's -x, horizontal
+        norm = math.hypot(fx, fy) or 1.0
+        fx, fy = fx / norm, fy / norm
+        samples = []
+        for hand, knee in ((0, 2), (1, 3)):
+            if not (on[hand] and on[knee]):
+                continue
+            (fh, oh), (fk, ok) = GROUND_POINTS[LIMBS[hand]], GROUND_POINTS[LIMBS[knee]]
+            v = kin.point(reading.q, fh, np.array(oh)) - kin.point(reading.q, fk, np.array(ok))
+            vx, vy, vz = v.tolist()
+            wx = r0[0] * vx + r0[1] * vy + r0[2] * vz
+            wy = r1[0] * vx + r1[1] * vy + r1[2] * vz
+            wz = r2[0] * vx + r2[1] * vy + r2[2] * vz
+            samples.append(math.atan2(wz, wx * fx + wy * fy))
+        return sum(samples) / len(samples) if samples else None
 
     def update(self, reading: Reading) -> np.ndarray:
         mp = self.mp
@@ -433,6 +515,13 @@ class Crawler:
             was_stance[i] = stance
             lifted[i] = (lifted[i] and not new_phase) or (not stance and not b)
             landed[i] = (landed[i] and not new_phase) or (stance and b)
+        self._tick += 1
+        if self._tick % INCLINE_EVERY == 0 and p.roll_reversal_deg > 0.0:
+            sample = self._incline_sample(reading, believed)
+            if sample is not None:  # low-pass: the trunk rocks within each gait cycle
+                k = min(1.0, INCLINE_EVERY * dt / INCLINE_TAU_S)
+                self._incline += (sample - self._incline) * k
+                self.incline_log.append((reading.time, math.degrees(self._incline)))
         modes = [NONE] * 4
         if p.feedback:
             swing_end_stop, late_swing, max_stop = p.swing_end_stop, p.touchdown_from, p.max_stop_s
