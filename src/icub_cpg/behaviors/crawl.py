@@ -127,10 +127,13 @@ class CrawlParams:
     +12 at 4, -21 to -9 at 6 and -78 to -22 at 8 deg (and +30 to +38 on the level, 30 s); a
     line through the means crosses zero at 3.8 deg.  The crawler scales the roll's gain by
     1 up to ``INCLINE_DEAD_DEG`` (1.5 deg) of estimated incline, then linearly down to 0 at
-    this incline and on to -1, where it stays (``Crawler.roll_scale``).  Without it the
-    heading hold steered the wrong way on the 8 deg slope: the robot turned 86 deg on average
-    and climbed 0.51 m in 20 s (20 seeds).  Downhill (-4 and -8 deg) the roll keeps its level
-    sign.  0 disables the schedule."""
+    this incline and on to ``ROLL_SCALE_MIN`` (-0.5), where it stays (``Crawler.roll_scale``).
+    Without it the heading hold steered the wrong way on the 8 deg slope: the robot turned
+    86 deg on average and climbed 0.51 m in 20 s (seeds 0-19, ``experiments/feedback_rules.py``).
+    With it: 1.31 m, 8 deg (no falls); with -1 instead of -0.5, 1.32 m but 34 deg and 1 fall
+    of 20 (too much authority: the hold overshoots).  On seeds 20-39, not used to choose:
+    1.30 m, 8 deg, no falls.  Downhill (-4 and -8 deg) the roll keeps its level sign.  0
+    disables the schedule."""
     ramp_s: float = 0.0
     """Time (s) over which the step amplitude grows from 0 when crawling starts.  Without it
     a crawl with a 0.8 s stance fell at 2.1 and 2.2 s (seeds 0, 1); with 3 s both ran 20 s.
