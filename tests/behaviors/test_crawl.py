@@ -93,12 +93,13 @@ def test_feedback_climbs_the_slope_the_open_loop_does_not() -> None:
 
 @pytest.mark.parametrize(("degrees", "scale"), [(0.0, 1.0), (8.0, -0.5)])
 def test_the_crawler_estimates_the_incline_it_crawls_on(degrees: float, scale: float) -> None:
-    # from the kinematics, the base orientation and the limbs on the ground (5 s of crawl)
+    # from the kinematics, the base orientation and the limbs on the ground (10 s of crawl)
     world = Slope(degrees) if degrees else None
-    _, crawler = crawl_once(CrawlParams(), 5.0, world=world, seed=0)
-    assert len(crawler.incline_log) >= 10  # all four limbs down often enough to sample
+    _, crawler = crawl_once(CrawlParams(), 10.0, world=world, seed=0)
+    # sampled every 0.25 s when all four limbs are down: at least once every 2 s
+    assert len(crawler.incline_log) >= 5
     estimates = [v for _, v in crawler.incline_log]
-    assert max(abs(v - degrees) for v in estimates) < 1.0  # 0.43 / 8.51 deg at the end
+    assert max(abs(v - degrees) for v in estimates) < 1.0
     assert crawler.roll_scale == scale
 
 

@@ -55,12 +55,18 @@ SIGN = np.ones(len(CRAWL_DOFS))
 SIGN[[8, 12]] = -1.0  # hip pitch = -x: swing (x decreasing) moves the knee forward
 _OTHER_PAIR = {0: (1, 2), 1: (0, 3), 2: (0, 3), 3: (1, 2)}  # limbs of the other diagonal pair
 _TWO_PI = 2.0 * math.pi
+# (hand frame, point, knee frame, point) of each side, for the incline estimate
+_SIDES = tuple(
+    (GROUND_POINTS[LIMBS[h]][0], np.array(GROUND_POINTS[LIMBS[h]][1]),
+     GROUND_POINTS[LIMBS[k]][0], np.array(GROUND_POINTS[LIMBS[k]][1]))
+    for h, k in ((0, 2), (1, 3))
+)  # fmt: skip
 
 
 TURN_START_S = 3.0  # a commanded turn starts this long after crawling starts ...
 TURN_RAMP_S = 2.0  # ... and grows to its full value over this time
 SELF_CHECK_S = 0.3  # the pads are checked for load during the first 0.3 s of a crawl
-INCLINE_EVERY = 10  # control ticks between two estimates of the incline ...
+INCLINE_EVERY = 25  # control ticks between two estimates of the incline (0.25 s) ...
 INCLINE_TAU_S = 1.0  # ... which are low-pass filtered with this time constant
 INCLINE_DEAD_DEG = 1.5  # below this estimated incline (deg) the torso roll keeps its gain
 ROLL_SCALE_MIN = -0.5  # the reversed roll's largest share (see CrawlParams.roll_reversal_deg)
@@ -481,11 +487,8 @@ class Crawler:
         norm = math.hypot(fx, fy) or 1.0
         fx, fy = fx / norm, fy / norm
         samples = []
-        for hand, knee in ((0, 2), (1, 3)):
-            if not (on[hand] and on[knee]):
-                continue
-            (fh, oh), (fk, ok) = GROUND_POINTS[LIMBS[hand]], GROUND_POINTS[LIMBS[knee]]
-            v = kin.point(reading.q, fh, np.array(oh)) - kin.point(reading.q, fk, np.array(ok))
+        for fh, oh, fk, ok in _SIDES:
+            v = kin.point(reading.q, fh, oh) - kin.point(reading.q, fk, ok)
             vx, vy, vz = v.tolist()
             wx = r0[0] * vx + r0[1] * vy + r0[2] * vz
             wy = r1[0] * vx + r1[1] * vy + r1[2] * vz

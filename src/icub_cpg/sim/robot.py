@@ -37,6 +37,8 @@ class SimKinematics:
         self.free = model.jnt_type[0] == mujoco.mjtJoint.mjJNT_FREE
         self._ik = None
         self.last_error = float("nan")  # remaining distance (m) of the last solve()
+        self._posed: np.ndarray | None = None  # the q whose kinematics self.data holds
+        self._frames: dict[str, tuple[int, int]] = {}  # frame name -> (kind, id)
 
     def _qpos(self, q: np.ndarray) -> np.ndarray:
         qpos = self.model.qpos0.copy()
@@ -48,16 +50,22 @@ class SimKinematics:
     def _frame(self, frame: str) -> tuple[np.ndarray, np.ndarray]:
         """World pose (position, rotation) of a body, site or geom in ``self.data``."""
         m, d = self.model, self.data
-        if mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, frame) >= 0:
-            b = m.body(frame).id
-            return d.xpos[b], d.xmat[b].reshape(3, 3)
-        if mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, frame) >= 0:
-            s = m.site(frame).id
-            return d.site_xpos[s], d.site_xmat[s].reshape(3, 3)
-        if mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, frame) >= 0:
-            g = m.geom(frame).id
-            return d.geom_xpos[g], d.geom_xmat[g].reshape(3, 3)
-        raise ValueError(f"frame: no body, site or geom called {frame!r}")
+        found = self._frames.get(frame)
+        if found is None:
+            for kind, obj in enumerate((mujoco.mjtObj.mjOBJ_BODY, mujoco.mjtObj.mjOBJ_SITE,
+                                        mujoco.mjtObj.mjOBJ_GEOM)):  # fmt: skip
+                i = mujoco.mj_name2id(m, obj, frame)
+                if i >= 0:
+                    found = self._frames[frame] = (kind, i)
+                    break
+            else:
+                raise ValueError(f"frame: no body, site or geom called {frame!r}")
+        kind, i = found
+        if kind == 0:
+            return d.xpos[i], d.xmat[i].reshape(3, 3)
+        if kind == 1:
+            return d.site_xpos[i], d.site_xmat[i].reshape(3, 3)
+        return d.geom_xpos[i], d.geom_xmat[i].reshape(3, 3)
 
     def point(self, q: np.ndarray, frame: str, offset: np.ndarray | None = None) -> np.ndarray:
         pos, rot = self.pose(q, frame)
@@ -68,8 +76,11 @@ class SimKinematics:
         """Position (m) and rotation matrix of ``frame`` (a body, site or geom) in the root
         link's frame, with joint angles ``q``."""
         d = self.data
-        d.qpos[:] = self._qpos(q)
-        mujoco.mj_kinematics(self.model, d)
+        if self._posed is None or not np.array_equal(q, self._posed):
+            # several frames of one posture (the crawler's incline estimate) cost one pass
+            d.qpos[:] = self._qpos(q)
+            mujoco.mj_kinematics(self.model, d)
+            self._posed = np.array(q, dtype=float)
         pos, rot = self._frame(frame)
         root = self.model.body("root_link").id
         R = d.xmat[root].reshape(3, 3)
@@ -93,6 +104,7 @@ class SimKinematics:
         d = self.data
         d.qpos[:] = self._qpos(np.asarray(q0, float))
         mujoco.mj_kinematics(self.model, d)
+        self._posed = None
         root = self.model.body("root_link").id
         R, p = d.xmat[root].reshape(3, 3), d.xpos[root]
         world = p + R @ np.asarray(target, dtype=float)
