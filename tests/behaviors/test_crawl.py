@@ -115,7 +115,7 @@ def test_the_roll_steering_gain_follows_the_incline() -> None:
     assert off._roll_scale_for(math.radians(8.0)) == 1.0
 
 
-@pytest.mark.parametrize("value", [0.5, 1.5, -1.0, 31.0, math.nan])
+@pytest.mark.parametrize("value", [0.5, 2.0, -1.0, 31.0, math.nan])
 def test_a_roll_reversal_inside_the_dead_zone_or_out_of_range_is_refused(value: float) -> None:
     with pytest.raises(ValueError, match="roll_reversal_deg"):
         CrawlParams(roll_reversal_deg=value)

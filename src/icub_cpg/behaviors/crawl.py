@@ -68,7 +68,9 @@ TURN_RAMP_S = 2.0  # ... and grows to its full value over this time
 SELF_CHECK_S = 0.3  # the pads are checked for load during the first 0.3 s of a crawl
 INCLINE_EVERY = 25  # control ticks between two estimates of the incline (0.25 s) ...
 INCLINE_TAU_S = 1.0  # ... which are low-pass filtered with this time constant
-INCLINE_DEAD_DEG = 1.5  # below this estimated incline (deg) the torso roll keeps its gain
+INCLINE_DEAD_DEG = 2.0  # below this estimated incline (deg) the torso roll keeps its gain:
+# on the flat the estimate reads -0.3 to 1.7 deg at the start (100 seeds: the start posture
+# carries the seeded joint noise) and 0.3 to 1.5 deg while crawling (seeds 0-19, 20 s)
 ROLL_SCALE_MIN = -0.5  # the reversed roll's largest share (see CrawlParams.roll_reversal_deg)
 
 
@@ -132,7 +134,7 @@ class CrawlParams:
     (``experiments/slope_steering.py``): the heading changed by +1 to +31 deg at 2 deg, -4 to
     +12 at 4, -21 to -9 at 6 and -78 to -22 at 8 deg (and +30 to +38 on the level, 30 s); a
     line through the means crosses zero at 3.8 deg.  The crawler scales the roll's gain by
-    1 up to ``INCLINE_DEAD_DEG`` (1.5 deg) of estimated incline, then linearly down to 0 at
+    1 up to ``INCLINE_DEAD_DEG`` (2 deg) of estimated incline, then linearly down to 0 at
     this incline and on to ``ROLL_SCALE_MIN`` (-0.5), where it stays (``Crawler.roll_scale``).
     Without it the heading hold steered the wrong way on the 8 deg slope: the robot turned
     86 deg on average and climbed 0.51 m in 20 s (seeds 0-19, ``experiments/feedback_rules.py``).
