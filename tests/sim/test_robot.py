@@ -101,6 +101,24 @@ def test_kinematics_matches_the_simulated_pose() -> None:
     )
 
 
+def test_kinematics_reuses_a_posture_but_follows_every_change() -> None:
+    # one pass per posture (SimKinematics keeps the last q): the same answers as a fresh pass
+    robot = SimRobot(noise=0.0)
+    kin, q = robot.kinematics, robot.read().q
+    fresh = SimRobot(noise=0.0).kinematics
+    bent = q.copy()
+    bent[JOINT_NAMES.index("l_elbow")] += 0.3
+    for qi in (q, q, bent, q, bent):  # repeated, changed, changed back
+        for frame in ("l_hand", "r_lower_leg"):
+            assert np.array_equal(kin.point(qi, frame), fresh.point(qi.copy(), frame))
+    moved = q.copy()  # the caller changes its own array in place: still seen
+    before = kin.point(moved, "l_hand")
+    moved[JOINT_NAMES.index("l_shoulder_pitch")] += 0.2
+    assert not np.allclose(kin.point(moved, "l_hand"), before)
+    with pytest.raises(ValueError, match="frame"):
+        kin.point(q, "no_such_frame")
+
+
 def test_bad_command_shape_is_refused() -> None:
     with pytest.raises(ValueError, match=r"^targets:"):
         SimRobot().command(np.zeros(5))
