@@ -117,3 +117,45 @@ def infant_figure(runs: list[dict[str, Any]]) -> Figure:
                  f"(min duty factor {st['min_duty_factor']:.2f})")  # fmt: skip
     fig.tight_layout()
     return fig
+
+
+def slope_figure(groups: list[tuple[str, list[dict[str, Any]]]], degrees: float) -> Figure:
+    """Crawls up a slope, one colour per variant: the root link's path seen from above (uphill
+    to the right), its heading change over time (averaged over 1.3 s, about one gait cycle),
+    and the incline the crawler estimated.  Each run is a dict with ``t``, ``xy``,
+    ``heading_deg``, ``fell_at_s`` and ``incline`` ((time, deg) rows)."""
+    fig, (a1, a2, a3) = plt.subplots(1, 3, figsize=(15, 4.4))
+    colours = ("tab:green", "tab:red", "tab:gray", "tab:blue", "tab:orange")
+    for (label, runs), colour in zip(groups, colours, strict=False):
+        for k, r in enumerate(runs):
+            name = label if k == 0 else None
+            xy = np.asarray(r["xy"])
+            a1.plot(xy[:, 0] - xy[0, 0], xy[:, 1] - xy[0, 1], color=colour, lw=1.2, label=name)
+            if r["fell_at_s"] is not None:
+                a1.plot(xy[-1, 0] - xy[0, 0], xy[-1, 1] - xy[0, 1], "x", color=colour, ms=9)
+            t, h = np.asarray(r["t"]), np.asarray(r["heading_deg"])
+            dt = float(np.median(np.diff(t))) if len(t) > 1 else 0.01
+            w = max(1, round(1.3 / dt))
+            smooth = np.convolve(h, np.ones(w) / w, mode="valid") if len(h) >= w else h
+            a2.plot(t[: len(smooth)] + (w - 1) * dt / 2, smooth, color=colour, lw=1.2,
+                    label=name)  # fmt: skip
+            inc = np.asarray(r["incline"])
+            if len(inc):
+                a3.plot(inc[:, 0], inc[:, 1], ".-", color=colour, lw=0.8, ms=3, label=name)
+    a1.set_aspect("equal", adjustable="datalim")
+    a1.set_xlabel("uphill (m)")
+    a1.set_ylabel("across the slope, left (m)")
+    a1.set_title("paths from above (x: fell)")
+    a1.legend(fontsize=8, loc="best")
+    a2.axhline(0.0, color="k", lw=0.5)
+    a2.set_xlabel("time (s)")
+    a2.set_ylabel("heading change (deg, left +)")
+    a2.set_title("heading, averaged over a gait cycle")
+    a3.axhline(degrees, color="k", lw=0.5, ls="--")
+    a3.set_xlabel("time (s)")
+    a3.set_ylabel("estimated incline (deg)")
+    a3.set_title("incline estimate (true: dashed)")
+    a3.legend(fontsize=8, loc="best")
+    fig.suptitle(f"Crawling up a {degrees:g} deg slope, {len(groups[0][1])} seeds per variant")
+    fig.tight_layout()
+    return fig

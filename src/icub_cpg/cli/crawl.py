@@ -267,6 +267,48 @@ def speed_sweep(
     return run_many(jobs, label="speed sweep")
 
 
+SLOPE_FIGURE_RUNS: tuple[tuple[str, dict[str, Any]], ...] = (
+    ("feedback, incline-aware steering (default)", {}),
+    ("feedback, level-ground steering", {"roll_reversal_deg": 0.0}),
+    ("open loop", {"feedback": False}),
+)
+"""The variants of the slope-steering figure (label, ``CrawlParams`` changes)."""
+
+
+def _slope_job(job: tuple[dict[str, Any], int, float, float]) -> dict[str, Any]:
+    from icub_cpg.behaviors.crawl import CrawlParams
+    from icub_cpg.robot.icub import base_heading
+    from icub_cpg.sim.worlds import Slope
+
+    kw, seed, duration, degrees = job
+    rec, crawler = crawl_once(CrawlParams(**kw), duration, world=Slope(degrees), seed=seed)
+    a = rec.arrays()
+    heading = np.unwrap(base_heading(a["base_quat"]))
+    return {"params": kw, "seed": seed, "t": a["t"], "xy": a["base_pos"][:, :2],
+            "heading_deg": np.degrees(heading - heading[0]), "fell_at_s": rec.fell_at_s,
+            "incline": np.array(crawler.incline_log).reshape(-1, 2)}  # fmt: skip
+
+
+def slope_steering_figure(
+    seeds: tuple[int, ...] = (0, 1, 2, 3), duration: float = 20.0, degrees: float = 8.0
+) -> Any:
+    """Crawl up the slope with each of :data:`SLOPE_FIGURE_RUNS` and draw paths, headings
+    and the crawler's incline estimate."""
+    from multiprocessing import get_context
+
+    from tqdm import tqdm
+
+    from icub_cpg.analysis.gait_plots import slope_figure
+
+    jobs = [(kw, s, duration, degrees) for _, kw in SLOPE_FIGURE_RUNS for s in seeds]
+    with get_context("spawn").Pool(2) as pool:
+        res = list(tqdm(pool.imap(_slope_job, jobs), total=len(jobs), desc="slope runs",
+                        file=sys.stderr))  # fmt: skip
+    n = len(seeds)
+    groups = [(label, res[i * n : (i + 1) * n]) for i, (label, _) in enumerate(SLOPE_FIGURE_RUNS)]
+    return slope_figure(groups, degrees)
+
+
 def infant_features_figure() -> Any:
     """Run the speed sweep and draw speed vs stance duration and swing duration vs speed."""
     from icub_cpg.analysis.gait_plots import infant_figure

@@ -12,7 +12,7 @@ import sys
 from collections.abc import Sequence
 from typing import Any, NoReturn
 
-SIM_FIGURES = ("infant-features",)
+SIM_FIGURES = ("infant-features", "slope-steering")
 """Figures drawn from simulated runs (they take a while)."""
 
 
@@ -54,11 +54,16 @@ def cmd_figure(args: argparse.Namespace) -> int:
     from icub_cpg.cli.sim_commands import output_path
 
     out = output_path("--out", args.out, (".png", ".pdf", ".svg"))
-    if args.name in SIM_FIGURES:
+    if args.name == "infant-features":
         from icub_cpg.cli.crawl import infant_features_figure
 
         print("running the crawl speed sweep (20 simulated runs) ...", file=sys.stderr)
         fig = infant_features_figure()
+    elif args.name == "slope-steering":
+        from icub_cpg.cli.crawl import slope_steering_figure
+
+        print("crawling up the 8 deg slope (12 simulated runs) ...", file=sys.stderr)
+        fig = slope_steering_figure()
     else:
         fig = FIGURES[args.name]()
     fig.savefig(out, dpi=args.dpi)
