@@ -124,18 +124,22 @@ def test_bad_command_shape_is_refused() -> None:
         SimRobot().command(np.zeros(5))
 
 
+@pytest.mark.parametrize("pads", ["legacy", "facing"])
 @pytest.mark.parametrize("degrees", [0.0, 8.0])
-def test_the_ground_points_lie_on_the_floor_on_all_fours(degrees: float) -> None:
-    # robot.icub.GROUND_POINTS (used by the crawler's incline estimate), settled on all fours
-    from icub_cpg.robot.icub import GROUND_POINTS
+def test_the_ground_points_lie_on_the_floor_on_all_fours(
+    degrees: float, pads: str, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # SimRobot.ground_points (the crawler's incline estimate uses them), for the pads the
+    # model was built with, once the robot has settled on all fours
     from icub_cpg.sim.worlds import Slope, floor_normal
 
+    monkeypatch.setenv("ICUB_CPG_PADS", pads)
     robot = SimRobot(world=Slope(degrees), seed=0)
     reading = robot.read()
     m, d = robot.model, robot.data
     rot = d.xmat[m.body("root_link").id].reshape(3, 3)
     normal, floor = floor_normal(m), m.geom_pos[robot.info.floor_geom]
-    for limb, (frame, offset) in GROUND_POINTS.items():
+    for limb, (frame, offset) in robot.ground_points.items():
         local = robot.kinematics.point(reading.q, frame, np.array(offset))
         height = float(normal @ (rot @ local + reading.base_pos - floor))
-        assert abs(height) < 0.01, (limb, height)  # 4 mm or less on the flat
+        assert abs(height) < 0.01, (limb, height)

@@ -39,7 +39,7 @@ import numpy as np
 
 from icub_cpg.cpg import TROT, MotorPrimitives, embed
 from icub_cpg.cpg.feedback import NONE, STOP, eq16_mode
-from icub_cpg.robot.icub import CRAWL_DOFS, GROUND_POINTS, JOINT_NAMES, LIMBS, posture_vector
+from icub_cpg.robot.icub import CRAWL_DOFS, JOINT_NAMES, LIMBS, posture_vector
 from icub_cpg.robot.protocol import Reading, Robot
 
 PITCH = (0, 4, 8, 12)  # pitch oscillators of left_arm, right_arm, left_leg, right_leg
@@ -55,12 +55,6 @@ SIGN = np.ones(len(CRAWL_DOFS))
 SIGN[[8, 12]] = -1.0  # hip pitch = -x: swing (x decreasing) moves the knee forward
 _OTHER_PAIR = {0: (1, 2), 1: (0, 3), 2: (0, 3), 3: (1, 2)}  # limbs of the other diagonal pair
 _TWO_PI = 2.0 * math.pi
-# (hand frame, point, knee frame, point) of each side, for the incline estimate
-_SIDES = tuple(
-    (GROUND_POINTS[LIMBS[h]][0], np.array(GROUND_POINTS[LIMBS[h]][1]),
-     GROUND_POINTS[LIMBS[k]][0], np.array(GROUND_POINTS[LIMBS[k]][1]))
-    for h, k in ((0, 2), (1, 3))
-)  # fmt: skip
 
 
 TURN_START_S = 3.0  # a commanded turn starts this long after crawling starts ...
@@ -280,6 +274,7 @@ class Crawler:
         self._ramp = 1.0
         self._turn_now = 0.0
         self._kin = None
+        self._sides: tuple | None = None
         self._incline = 0.0  # estimated uphill incline of the ground (rad)
         self.roll_scale = 1.0
         """The torso roll's share of the steering now (1 on level ground; see
@@ -317,6 +312,13 @@ class Crawler:
         self._err_int = 0.0  # time integral of the heading error (rad s)
         # the crawl starts on all fours: every limb is on the ground, both sides give a sample
         self._kin = getattr(robot, "kinematics", None)
+        points = getattr(robot, "ground_points", None)
+        # (hand frame, point, knee frame, point) of each side, for the incline estimate
+        self._sides = None if not points else tuple(
+            (points[LIMBS[h]][0], np.array(points[LIMBS[h]][1]),
+             points[LIMBS[k]][0], np.array(points[LIMBS[k]][1]))
+            for h, k in ((0, 2), (1, 3))
+        )  # fmt: skip
         self._tick = 0
         self.incline_log = []
         first = self._incline_sample(reading, [True] * 4)
@@ -477,8 +479,8 @@ class Crawler:
         direction, averaged over both sides, when all four limbs are on the ground (``on``, in
         LIMBS order); None otherwise or without kinematics or base orientation.  (From one side
         alone, a 40 N s push read 13 deg on the flat: a tipping limb is not on its ground point.)"""
-        kin, quat = self._kin, reading.base_quat
-        if kin is None or quat is None or not all(on):
+        kin, quat, sides = self._kin, reading.base_quat, self._sides
+        if kin is None or sides is None or quat is None or not all(on):
             return None
         w, x, y, z = quat.tolist() if isinstance(quat, np.ndarray) else map(float, quat)
         # rotation root -> world, as rows
@@ -489,7 +491,7 @@ class Crawler:
         norm = math.hypot(fx, fy) or 1.0
         fx, fy = fx / norm, fy / norm
         samples = []
-        for fh, oh, fk, ok in _SIDES:
+        for fh, oh, fk, ok in sides:
             v = kin.point(reading.q, fh, oh) - kin.point(reading.q, fk, ok)
             vx, vy, vz = v.tolist()
             wx = r0[0] * vx + r0[1] * vy + r0[2] * vz

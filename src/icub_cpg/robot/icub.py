@@ -56,19 +56,6 @@ DRUM_DOFS: tuple[str, ...] = (*(j for limb in LIMBS for j in LIMB_DOFS[limb]), *
 VELOCITY_CAP = 5.0
 """Speed limit (rad/s) used where the URDF holds a placeholder (arms, torso, head say 50000)."""
 
-GROUND_POINTS: dict[str, tuple[str, tuple[float, float, float]]] = {
-    "left_arm": ("l_hand", (0.188, -0.009, 0.049)),
-    "right_arm": ("r_hand", (-0.189, -0.009, 0.046)),
-    "left_leg": ("l_lower_leg", (0.148, 0.012, -0.066)),
-    "right_leg": ("r_lower_leg", (0.146, -0.030, -0.065)),
-}
-"""Where each limb meets the ground on all fours: a frame and a point (m) in it.  Measured in
-the simulation (mean position of the floor contacts of each hand and shin in its link's
-frame, default crawl, 20 s, seed 0, on the flat and on an 8 deg slope: the two agree within
-7 mm); ``tests/sim/test_robot.py`` checks that they lie on the floor, within 1 cm, when the
-robot has settled on all fours on the flat and on the 8 deg slope.  The crawler uses them, with the
-kinematics and the base orientation, to estimate the incline of the ground it crawls on."""
-
 POSTURES: dict[str, dict[str, float]] = {
     # The 2010 crawling code's all-fours values (shoulder pitch -1.2, elbow 0.42, hip pitch
     # 1.4, torso straight) saturate this model's 40 N m torso pitch and shoulder pitch

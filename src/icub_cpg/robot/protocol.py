@@ -193,3 +193,7 @@ class Robot(Protocol):
     def kinematics(self) -> Kinematics:
         """Forward kinematics of this body."""
         ...
+
+    # Optional, read with getattr: ``ground_points``, a mapping limb -> (frame, point in that
+    # frame, m) of where each hand and knee meets the ground on all fours (the crawler's
+    # incline estimate needs it; without it the crawler steers as on level ground).

@@ -128,6 +128,26 @@ HAND_PAD_SIZE = (0.05, 0.08)  # across palm, along fingers [m]
 KNEE_PAD_SIZE = (0.02, 0.17)  # across shin, along shin [m]
 PAD_THICKNESS = 0.01
 PAD_MODES = ("legacy", "facing")
+GROUND_POINTS: dict[str, dict[str, tuple[str, tuple[float, float, float]]]] = {
+    "legacy": {
+        "left_arm": ("l_hand", (0.188, -0.009, 0.049)),
+        "right_arm": ("r_hand", (-0.189, -0.009, 0.046)),
+        "left_leg": ("l_lower_leg", (0.148, 0.012, -0.066)),
+        "right_leg": ("r_lower_leg", (0.146, -0.030, -0.065)),
+    },
+    "facing": {
+        "left_arm": ("l_hand", (0.167, -0.010, 0.012)),
+        "right_arm": ("r_hand", (-0.164, -0.013, 0.020)),
+        "left_leg": ("l_lower_leg", (0.072, -0.019, 0.019)),
+        "right_leg": ("r_lower_leg", (0.071, 0.021, 0.019)),
+    },
+}
+"""Where each limb meets the ground on all fours, for each pad mode: a frame and a point (m)
+in it (``SimRobot.ground_points``).  Measured: the mean position of the floor contacts of
+each hand and shin in its link's frame, default crawl, 20 s, seed 0, on the flat and on an
+8 deg slope (the two agree within 7 mm, the facing pads' right hand within 13 mm).  The
+crawler uses them, with the kinematics and the base orientation, to estimate the incline it
+crawls on."""
 
 # The all-fours posture the robot is placed in (rad); within the URDF limits.
 ALL_FOURS_POSTURE: dict[str, float] = dict(POSTURES["all_fours"])

@@ -16,7 +16,7 @@ import numpy as np
 
 from icub_cpg.robot.icub import JOINT_NAMES, LIMBS, urdf_joint_limits
 from icub_cpg.robot.protocol import CameraInfo, DrumInfo, Hit, Reading
-from icub_cpg.sim.model import ModelInfo, TouchReader
+from icub_cpg.sim.model import GROUND_POINTS, ModelInfo, TouchReader, pad_mode
 from icub_cpg.sim.worlds import DrumStand, Flat, World, build_world, initial_state
 
 TORSO_BODIES = ("root_link", "torso_1", "torso_2", "chest")
@@ -141,6 +141,7 @@ class SimRobot:
             self.data.qpos[self.info.qpos_adr] = np.clip(q, lo, hi)
             self.data.ctrl[self.info.actuator_ids] = self.data.qpos[self.info.qpos_adr]
             mujoco.mj_forward(self.model, self.data)
+        self._ground_points = GROUND_POINTS[pad_mode()]  # the pads the model was built with
         self._vel = urdf_joint_limits(model).velocity.copy()
         self._kin = SimKinematics(self.model, self.info.qpos_adr)
         self._touch = TouchReader(self.model)
@@ -181,6 +182,12 @@ class SimRobot:
     @property
     def kinematics(self) -> SimKinematics:
         return self._kin
+
+    @property
+    def ground_points(self) -> dict[str, tuple[str, tuple[float, float, float]]]:
+        """Where each limb meets the ground on all fours: limb -> (frame, point in it, m), for
+        the touch pads this model has (``sim.model.GROUND_POINTS``)."""
+        return self._ground_points
 
     def read(self) -> Reading:
         d = self.data
