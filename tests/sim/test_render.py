@@ -58,3 +58,32 @@ def test_eye_render_time(scene):
     for _ in range(10):
         eye_image(model, data)
     assert (time.perf_counter() - t0) / 10 < 0.5
+
+
+def test_eye_renderers_are_reused_and_freed(scene):
+    from icub_cpg.sim import render
+
+    model, data = scene
+    mine: dict = {}
+    eye_image(model, data, renderers=mine)
+    assert list(mine) == [(320, 240)]
+    first = mine[(320, 240)]
+    eye_image(model, data, renderers=mine)
+    assert mine[(320, 240)] is first  # the same renderer for the same model and size
+    other = build_model()  # another model (from the cache): the old renderer is closed
+    eye_image(other, initial_state(other, Flat()), renderers=mine)
+    assert first._mjr_context is None and mine[(320, 240)] is not first
+    eye_image(model, data)  # the module-level cache keeps one renderer per size
+    eye_image(other, initial_state(other, Flat()))
+    assert sum(1 for k in render._EYE_RENDERERS if k == (320, 240)) == 1
+    assert render._EYE_RENDERERS[(320, 240)].model is other
+
+
+def test_a_robot_frees_its_eye_renderers_on_close():
+    from icub_cpg.sim.robot import SimRobot
+
+    robot = SimRobot()
+    assert robot.image("left_eye").shape == (240, 320, 3)
+    renderer = robot._eye_renderers[(320, 240)]
+    robot.close()
+    assert renderer._mjr_context is None and not robot._eye_renderers

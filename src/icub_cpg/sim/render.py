@@ -166,18 +166,35 @@ class VideoRecorder:
         self.close()
 
 
-_EYE_RENDERERS: dict = {}
+_EYE_RENDERERS: dict[tuple[int, int], mujoco.Renderer] = {}
+"""Renderers of :func:`eye_image` calls without their own cache: one per image size, for the
+model last rendered (a renderer made for another model is closed when it is replaced)."""
 
 
-def eye_image(model: mujoco.MjModel, data: mujoco.MjData, side: str = "left",
-              width: int = 320, height: int = 240) -> np.ndarray:  # fmt: skip
-    """RGB image (height, width, 3) uint8 from the ``left_eye``/``right_eye`` camera."""
+def eye_image(
+    model: mujoco.MjModel,
+    data: mujoco.MjData,
+    side: str = "left",
+    width: int = 320,
+    height: int = 240,
+    renderers: dict[tuple[int, int], mujoco.Renderer] | None = None,
+) -> np.ndarray:
+    """RGB image (height, width, 3) uint8 from the ``left_eye``/``right_eye`` camera.
+
+    ``renderers``: where to keep the renderer between calls, keyed by (width, height) (a
+    :class:`~icub_cpg.sim.robot.SimRobot` keeps its own and closes them in ``close()``);
+    default: a module-level cache.  A cached renderer made for another model is closed and
+    replaced."""  # fmt: skip
     if side not in ("left", "right"):
         raise ValueError(f"side must be 'left' or 'right', got {side!r}")
-    key = (id(model), width, height)
-    r = _EYE_RENDERERS.get(key)
-    if r is None or r.model is not model:
+    cache = _EYE_RENDERERS if renderers is None else renderers
+    key = (width, height)
+    r = cache.get(key)
+    if r is not None and r.model is not model:
+        r.close()
+        r = None
+    if r is None:
         r = make_renderer(model, width, height)
-        _EYE_RENDERERS[key] = r
+        cache[key] = r
     r.update_scene(data, f"{side}_eye", scene_option=_EYE_OPTION)
     return r.render().copy()

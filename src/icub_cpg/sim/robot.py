@@ -151,6 +151,7 @@ class SimRobot:
         self._free = self.model.jnt_type[0] == mujoco.mjtJoint.mjJNT_FREE
         self._torso_body = self.model.body("chest").id
         self._video = None
+        self._eye_renderers: dict = {}  # (width, height) -> renderer of the eye cameras
         floor = self.info.floor_geom
         self._floor = floor
         self._torso_ids = {self.model.body(b).id for b in TORSO_BODIES}
@@ -323,7 +324,8 @@ class SimRobot:
 
         if camera not in ("left_eye", "right_eye"):
             raise ValueError(f"camera: expected left_eye or right_eye, got {camera!r}")
-        return eye_image(self.model, self.data, camera[: -len("_eye")], width, height)
+        return eye_image(self.model, self.data, camera[: -len("_eye")], width, height,
+                         renderers=self._eye_renderers)  # fmt: skip
 
     def camera_info(self, camera: str = "left_eye", width: int = 320,
                     height: int = 240) -> CameraInfo:  # fmt: skip
@@ -438,7 +440,11 @@ class SimRobot:
         self._video = VideoRecorder(self.model, path, fps=30, width=width, height=height)
 
     def close(self) -> Path | None:
-        """Finish the video, if one is being recorded; returns its path."""
+        """Free the eye cameras' renderers and finish the video, if one is being recorded;
+        returns the video's path (None without one)."""
+        for r in self._eye_renderers.values():
+            r.close()
+        self._eye_renderers.clear()
         if self._video is None:
             return None
         path = self._video.close()
