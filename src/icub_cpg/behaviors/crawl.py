@@ -132,8 +132,9 @@ class CrawlParams:
     this incline and on to ``ROLL_SCALE_MIN`` (-0.5), where it stays (``Crawler.roll_scale``).
     Without it the heading hold steered the wrong way on the 8 deg slope: the robot turned
     86 deg on average and climbed 0.51 m in 20 s (seeds 0-19, ``experiments/feedback_rules.py``).
-    With it: 1.31 m, 8 deg (no falls); with -1 instead of -0.5, 1.32 m but 34 deg and 1 fall
-    of 20 (too much authority: the hold overshoots).  On seeds 20-39, not used to choose:
+    With it: 1.31 m, 8 deg (no falls); with -1 instead of -0.5 (and a 1.5 deg dead zone,
+    sampled every 0.1 s), 1.32 m but 34 deg and 1 fall of 20 (too much authority: the hold
+    overshoots).  On seeds 20-39, not used to choose:
     1.30 m, 8 deg, no falls.  Downhill (-4 and -8 deg) the roll keeps its level sign.  0
     disables the schedule."""
     ramp_s: float = 0.0

@@ -39,6 +39,9 @@ class SimKinematics:
         self.last_error = float("nan")  # remaining distance (m) of the last solve()
         self._posed: np.ndarray | None = None  # the q whose kinematics self.data holds
         self._frames: dict[str, tuple[int, int]] = {}  # frame name -> (kind, id)
+        self._root = model.body("root_link").id
+        # views into self.data, made once (each attribute access builds a new array object)
+        self._xpos, self._xmat = self.data.xpos, self.data.xmat.reshape(-1, 3, 3)
 
     def _qpos(self, q: np.ndarray) -> np.ndarray:
         qpos = self.model.qpos0.copy()
@@ -62,29 +65,31 @@ class SimKinematics:
                 raise ValueError(f"frame: no body, site or geom called {frame!r}")
         kind, i = found
         if kind == 0:
-            return d.xpos[i], d.xmat[i].reshape(3, 3)
+            return self._xpos[i], self._xmat[i]
         if kind == 1:
             return d.site_xpos[i], d.site_xmat[i].reshape(3, 3)
         return d.geom_xpos[i], d.geom_xmat[i].reshape(3, 3)
 
     def point(self, q: np.ndarray, frame: str, offset: np.ndarray | None = None) -> np.ndarray:
         pos, rot = self.pose(q, frame)
-        off = np.zeros(3) if offset is None else np.asarray(offset, float)
-        return pos + rot @ off
+        if offset is None:
+            return pos
+        return pos + rot @ np.asarray(offset, float)
 
     def pose(self, q: np.ndarray, frame: str) -> tuple[np.ndarray, np.ndarray]:
         """Position (m) and rotation matrix of ``frame`` (a body, site or geom) in the root
         link's frame, with joint angles ``q``."""
-        d = self.data
-        if self._posed is None or not np.array_equal(q, self._posed):
+        d, posed = self.data, self._posed
+        q = np.asarray(q, dtype=float)
+        if posed is None or posed.shape != q.shape or not (posed == q).all():
             # several frames of one posture (the crawler's incline estimate) cost one pass
             d.qpos[:] = self._qpos(q)
             mujoco.mj_kinematics(self.model, d)
-            self._posed = np.array(q, dtype=float)
+            self._posed = q.copy()
         pos, rot = self._frame(frame)
-        root = self.model.body("root_link").id
-        R = d.xmat[root].reshape(3, 3)
-        return R.T @ (pos - d.xpos[root]), R.T @ rot
+        root = self._root
+        Rt = self._xmat[root].T
+        return Rt @ (pos - self._xpos[root]), Rt @ rot
 
     def solve(
         self,
