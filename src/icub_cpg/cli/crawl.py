@@ -6,6 +6,7 @@ import argparse
 import math
 import sys
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -229,19 +230,22 @@ def _sweep_job(job: tuple[dict[str, Any], int, float, float, str | None, float])
 
 
 def run_many(
-    jobs: list[tuple[dict[str, Any], int, float, float, str | None, float]],
+    jobs: list[tuple[Any, ...]],
     workers: int = 2,
     label: str = "runs",
+    fn: Callable[[Any], dict[str, Any]] | None = None,
 ) -> list[dict[str, Any]]:
     """Run crawl jobs ``(params, seed, duration, slope_deg, touch_fault, push_ns)`` in parallel
-    processes, with a progress bar on stderr; results in job order."""
+    processes, with a progress bar on stderr; results in job order.  ``fn`` (a module-level
+    function, so that the processes can import it) runs other jobs instead."""
     from multiprocessing import get_context
 
     from tqdm import tqdm
 
     out: list[dict[str, Any]] = []
     with get_context("spawn").Pool(workers) as pool:
-        for r in tqdm(pool.imap(_sweep_job, jobs), total=len(jobs), desc=label, file=sys.stderr):
+        work = pool.imap(fn or _sweep_job, jobs)
+        for r in tqdm(work, total=len(jobs), desc=label, file=sys.stderr):
             out.append(r)
     return out
 
@@ -294,16 +298,10 @@ def slope_steering_figure(
 ) -> Any:
     """Crawl up the slope with each of :data:`SLOPE_FIGURE_RUNS` and draw paths, headings
     and the crawler's incline estimate."""
-    from multiprocessing import get_context
-
-    from tqdm import tqdm
-
     from icub_cpg.analysis.gait_plots import slope_figure
 
     jobs = [(kw, s, duration, degrees) for _, kw in SLOPE_FIGURE_RUNS for s in seeds]
-    with get_context("spawn").Pool(2) as pool:
-        res = list(tqdm(pool.imap(_slope_job, jobs), total=len(jobs), desc="slope runs",
-                        file=sys.stderr))  # fmt: skip
+    res = run_many(jobs, label="slope runs", fn=_slope_job)
     n = len(seeds)
     groups = [(label, res[i * n : (i + 1) * n]) for i, (label, _) in enumerate(SLOPE_FIGURE_RUNS)]
     return slope_figure(groups, degrees)

@@ -12,8 +12,12 @@ import sys
 from collections.abc import Sequence
 from typing import Any, NoReturn
 
-SIM_FIGURES = ("infant-features", "slope-steering")
-"""Figures drawn from simulated runs (they take a while)."""
+SIM_FIGURES: dict[str, tuple[str, str]] = {
+    "infant-features": ("infant_features_figure", "running the speed sweep (20 simulated runs)"),
+    "slope-steering": ("slope_steering_figure", "crawling up the 8 deg slope (12 simulated runs)"),
+}
+"""Figures drawn from simulated runs (they take a while): name -> (function of
+``cli.crawl``, what is printed while it runs)."""
 
 
 class UsageError(Exception):
@@ -54,16 +58,12 @@ def cmd_figure(args: argparse.Namespace) -> int:
     from icub_cpg.cli.sim_commands import output_path
 
     out = output_path("--out", args.out, (".png", ".pdf", ".svg"))
-    if args.name == "infant-features":
-        from icub_cpg.cli.crawl import infant_features_figure
+    if args.name in SIM_FIGURES:
+        from icub_cpg.cli import crawl
 
-        print("running the crawl speed sweep (20 simulated runs) ...", file=sys.stderr)
-        fig = infant_features_figure()
-    elif args.name == "slope-steering":
-        from icub_cpg.cli.crawl import slope_steering_figure
-
-        print("crawling up the 8 deg slope (12 simulated runs) ...", file=sys.stderr)
-        fig = slope_steering_figure()
+        function, doing = SIM_FIGURES[args.name]
+        print(f"{doing} ...", file=sys.stderr)
+        fig = getattr(crawl, function)()
     else:
         fig = FIGURES[args.name]()
     fig.savefig(out, dpi=args.dpi)

@@ -110,8 +110,7 @@ class SimKinematics:
         d.qpos[:] = self._qpos(np.asarray(q0, float))
         mujoco.mj_kinematics(self.model, d)
         self._posed = None
-        root = self.model.body("root_link").id
-        R, p = d.xmat[root].reshape(3, 3), d.xpos[root]
+        R, p = self._xmat[self._root], self._xpos[self._root]
         world = p + R @ np.asarray(target, dtype=float)
         res = self._ik.solve(frame, world, d.qpos.copy(), joints, tol=tol)
         self.last_error = res.error
