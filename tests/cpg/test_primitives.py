@@ -479,3 +479,29 @@ def test_set_dofs_rejects_bad_input_and_changes_nothing() -> None:
     with pytest.raises(ValueError, match=r"^set_dofs:"):
         MotorPrimitives(n=3, batch=2).set_dofs([0], mu=[0.04])
     assert np.array_equal(mp._P, before)
+
+
+def test_transition_dofs_equals_transition_with_the_full_array() -> None:
+    """The manager's per-tick path for Eq 16 modes: same state as transition() with the
+    other DoFs at NONE, including the sign a fast transition records and one kept going."""
+    nets = []
+    for _ in range(2):
+        mp = MotorPrimitives(n=5, dt=0.01)
+        mp.set(mu=[0.04, 0.09, 0.01, 0.04, -1.0], omega=np.pi)
+        mp.state["z"][:] = [0.1, -0.2, 0.05, -0.1, 0.0]
+        nets.append(mp)
+    a, b = nets
+    for modes in ([1, 2, 0, 1], [1, 0, 2, 1], [0, 1, 1, 2]):
+        a.transition([*modes, 0])
+        b.transition_dofs((0, 1, 2, 3), modes)
+        assert np.array_equal(a._S, b._S)
+        assert np.array_equal(a.run(0.2), b.run(0.2))
+    with pytest.raises(ValueError, match=r"^mode:"):
+        b.transition_dofs((0, 1), [1, 3])
+    with pytest.raises(ValueError, match=r"^mode:"):
+        b.transition_dofs((0, 1), [1])
+    with pytest.raises(ValueError, match=r"^dofs:"):
+        b.transition_dofs((0, 5), [1, 1])
+    with pytest.raises(ValueError, match=r"^transition_dofs:"):
+        MotorPrimitives(n=3, batch=2).transition_dofs([0], [1])
+    assert np.array_equal(a._S, b._S)

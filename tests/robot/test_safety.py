@@ -105,3 +105,23 @@ def test_clamp_and_rate_limit_values() -> None:
 def test_parameters_are_checked(kw: dict, field: str) -> None:
     with pytest.raises(ValueError, match=rf"^{field}:"):
         SafeRobot(RecordingRobot(), **kw)
+
+
+def test_the_compiled_filter_equals_the_numpy_formula() -> None:
+    """Clamp then rate limit, entry by entry, exactly as np.minimum/np.maximum give it."""
+    rng = np.random.default_rng(3)
+    body = RecordingRobot()
+    safe = SafeRobot(body, margin=0.05)
+    for _ in range(50):
+        dt = float(rng.uniform(0.0, 0.3))
+        safe.advance(dt)
+        t = rng.uniform(-2.0, 2.0, 5)
+        last = safe.last_command
+        c = np.minimum(np.maximum(t, safe.lower), safe.upper)
+        step = safe.vmax * dt
+        want = np.minimum(np.maximum(c, last - step), last + step)
+        before = (safe.report.clamped, safe.report.rate_limited)
+        safe.command(t)
+        assert np.array_equal(body.received[-1][1], want)
+        assert safe.report.clamped - before[0] == int((c != t).any())
+        assert safe.report.rate_limited - before[1] == int((want != c).any())

@@ -282,6 +282,10 @@ class Crawler:
         ``CrawlParams.roll_reversal_deg``)."""
         self.incline_log: list[tuple[float, float]] = []  # (time s, estimated incline deg)
         self._tick = 0
+        self._scale_key: tuple[float, float] | None = None  # (incline, reversal) of _scale
+        self._scale = 1.0
+        self._steer_key: tuple | None = None  # (params, ramp) of _steer_consts
+        self._steer_consts: tuple = ()
 
     # ------------------------------------------------------------------ set-up
     def start(self, robot: Robot, reading: Reading) -> None:
@@ -304,6 +308,7 @@ class Crawler:
         self.mp = mp
         self._x, self._y, self._z = st["x"], st["y"], st["z"]  # views of the state
         self._goal0 = goal0
+        self._steer_key = self._scale_key = None  # new goal, ratio and estimate
         self._t0 = reading.time
         # self-check: on all fours every limb carries load; a pad that reads none during the
         # first SELF_CHECK_S (before the rhythm has grown) is faulty
@@ -371,18 +376,24 @@ class Crawler:
         turn = p.turn if turn is None else turn
         self._turn_now = turn
         n = len(CRAWL_DOFS)
-        amp_hip = p.step_amplitude * max(self._ramp, 0.05)
+        # what does not change with the turn (plain Python: on ~60 % of ticks the heading
+        # hold re-sends the amplitudes)
+        key = (p, self._ramp)
+        if key != self._steer_key:
+            # Eq 15 weights from the lift wanted at mid-swing: arms lift shoulder roll and
+            # elbow with their shoulder pitch, legs the hip roll with their hip pitch
+            lift = [p.lift_shoulder_roll, p.lift_elbow] * 2 + [p.lift_hip_roll] * 2
+            self._steer_consts = (p.step_amplitude * max(self._ramp, 0.05), lift,
+                                  float(self._goal0[_TORSO_ROLL]))  # fmt: skip
+            self._steer_key = key
+        amp_hip, lift, roll0 = self._steer_consts
         ratio = 1.0 - p.turn_ratio_gain * turn  # left / right step-length ratio
         left, right = 2.0 * ratio / (1.0 + ratio), 2.0 / (1.0 + ratio)
-        # pitch amplitudes (plain Python: on ~60 % of ticks the heading hold re-sends them)
-        sr = self.shoulder_ratio
+        sr = self.shoulder_ratio  # pitch amplitudes
         amps = [sr * left * amp_hip, sr * right * amp_hip, left * amp_hip, right * amp_hip]
         mu4 = [a * a if a > 1e-4 else -1.0 for a in amps]
-        # Eq 15 weights from the lift wanted at mid-swing: arms lift shoulder roll and elbow
-        # with their shoulder pitch, legs the hip roll with their hip pitch
-        lift = [p.lift_shoulder_roll, p.lift_elbow] * 2 + [p.lift_hip_roll] * 2
         gains = [g / max(amps[k], 1e-3) for g, k in zip(lift, _SLAVE_LIMB_L, strict=True)]
-        roll = float(self._goal0[_TORSO_ROLL]) + p.turn_roll_gain * self.roll_scale * turn
+        roll = roll0 + p.turn_roll_gain * self.roll_scale * turn
         self._amp = [math.sqrt(max(m, 0.0)) for m in mu4]
         if steer:
             self.mp.set_dofs(_STEER_DOFS, mu=mu4)
@@ -434,9 +445,6 @@ class Crawler:
         p = self.params
         t = reading.time - (self._t0 or 0.0)
         ramp = min(1.0, t / p.ramp_s) if p.ramp_s > 0 else 1.0
-        # a commanded turn is eased in once the gait runs (TURN_START_S, over TURN_RAMP_S)
-        ease = min(1.0, max(0.0, (t - TURN_START_S) / TURN_RAMP_S))
-        turn = round(p.turn * ease, 2)
         if p.turn == 0.0 and p.heading_gain > 0 and self._heading0 is not None:
             err = heading(reading.base_quat) - self._heading0
             err = (err + math.pi) % (2 * math.pi) - math.pi
@@ -451,7 +459,13 @@ class Crawler:
                 u -= k_int * self._err_int
             turn = min(max(u, -limit), limit)
             turn = round(turn, 2)  # re-send only on a 0.01 rad change
-        scale = self._roll_scale_for(self._incline)
+        else:  # a commanded turn is eased in once the gait runs (TURN_START_S, TURN_RAMP_S)
+            ease = min(1.0, max(0.0, (t - TURN_START_S) / TURN_RAMP_S))
+            turn = round(p.turn * ease, 2)
+        key = (self._incline, p.roll_reversal_deg)  # the estimate changes every 25 ticks
+        if key != self._scale_key:
+            self._scale_key, self._scale = key, self._roll_scale_for(self._incline)
+        scale = self._scale
         if ramp != self._ramp:
             self._ramp = ramp
             self.roll_scale = scale
@@ -551,9 +565,7 @@ class Crawler:
                 stop_time[i] = held
                 modes[i] = NONE if held > max_stop else m
         if modes != self._sent_modes:  # re-send only on a change
-            all_modes = np.zeros(len(CRAWL_DOFS), int)
-            all_modes[_PS] = modes
-            mp.transition(all_modes)
+            mp.transition_dofs(_STEER_DOFS, modes)  # the other DoFs never leave NONE
             self._sent_modes = modes
         out = mp.step()
         targets = self.posture.copy()

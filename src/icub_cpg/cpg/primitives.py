@@ -183,7 +183,7 @@ class MotorPrimitives:
         B = self.batch
         self._S = K.empty_state(B, self.n)
         self._P = np.zeros((B, K.NP, self.n))
-        self._Pm, self._Sm = memoryview(self._P[0]), memoryview(self._S[0])  # for set_dofs
+        self._views()
         self._checked_dofs: set[tuple[int, ...]] = set()
         self._CL = np.zeros((B, K.NCL))
         self._CL[:, K.CX] = 1.0
@@ -318,6 +318,19 @@ class MotorPrimitives:
 
     _DOF_PARAMS = frozenset({"mu", "goal", "slave_gain"})
 
+    def _dof_index(self, dofs: Sequence[int]) -> Sequence[int]:
+        """``dofs`` checked as indices; a tuple of ints already checked is not checked again
+        (map() rather than generators: this runs a few times per control tick)."""
+        if type(dofs) is tuple and dofs in self._checked_dofs:
+            return dofs
+        idx = list(map(int, dofs))
+        if idx and (min(idx) < 0 or max(idx) >= self.n):
+            raise ValueError(f"dofs: expected indices in [0, {self.n}), got {list(dofs)!r}")
+        ints = type(dofs) is tuple and all(type(i) is int for i in dofs)
+        if ints and len(self._checked_dofs) < 64:
+            self._checked_dofs.add(dofs)
+        return idx
+
     def set_dofs(
         self, dofs: Sequence[int], *, restart: bool = True, **params: Sequence[float]
     ) -> None:
@@ -328,17 +341,7 @@ class MotorPrimitives:
         of entries every control tick.  Validated before anything changes."""
         if self.batched:
             raise ValueError("set_dofs: only for an unbatched network (use set)")
-        # map() rather than generators: this runs a few times per control tick; a tuple of
-        # DoFs already checked is not checked again
-        if type(dofs) is tuple and dofs in self._checked_dofs:
-            idx = dofs
-        else:
-            idx = list(map(int, dofs))
-            if idx and (min(idx) < 0 or max(idx) >= self.n):
-                raise ValueError(f"dofs: expected indices in [0, {self.n}), got {list(dofs)!r}")
-            ints = type(dofs) is tuple and all(type(i) is int for i in dofs)
-            if ints and len(self._checked_dofs) < 64:
-                self._checked_dofs.add(dofs)
+        idx = self._dof_index(dofs)
         staged: dict[str, list[float]] = {}
         for name, values in params.items():
             if name not in self._DOF_PARAMS:
@@ -351,23 +354,28 @@ class MotorPrimitives:
             if not all(map(math.isfinite, vals)):
                 raise ValueError(f"{name}: values must be finite (got NaN or infinity)")
             staged[name] = vals
-        P, S = self._Pm, self._Sm  # item access on memoryviews is cheaper than on arrays
         for name, vals in staged.items():
-            for i, v in zip(idx, vals, strict=True):
-                if name == "mu":
-                    if P[K.MU, i] <= 0.0 < v:  # _seed_rhythm, one DoF
-                        r2 = (S[K.X, i] - S[K.Y, i]) ** 2 + S[K.Z, i] ** 2
+            if name == "mu":
+                mu, amp, anorm, sx, sy, sz = (self._mu, self._amp, self._anorm, self._sx,
+                                              self._sy, self._sz)  # fmt: skip
+                for i, v in zip(idx, vals, strict=True):
+                    if mu[i] <= 0.0 < v:  # _seed_rhythm, one DoF
+                        r2 = (sx[i] - sy[i]) ** 2 + sz[i] ** 2
                         if r2 < SEED**2 * v:
-                            S[K.Z, i] = SEED * math.sqrt(v)
-                    P[K.MU, i] = v
-                    P[K.AMP, i] = math.sqrt(max(v, 0.0))  # _derive, one DoF
-                    P[K.ANORM, i] = math.sqrt(abs(v)) if v != 0.0 else 1.0
-                elif name == "goal":
-                    if restart and P[K.G0, i] != v:
-                        S[K.H, i] = 0.0
-                    P[K.G0, i] = v
-                else:
-                    P[K.SW, i] = v
+                            sz[i] = SEED * math.sqrt(v)
+                    mu[i] = v
+                    amp[i] = math.sqrt(max(v, 0.0))  # _derive, one DoF
+                    anorm[i] = math.sqrt(abs(v)) if v != 0.0 else 1.0
+            elif name == "goal":
+                g0, sh = self._g0, self._sh
+                for i, v in zip(idx, vals, strict=True):
+                    if restart and g0[i] != v:
+                        sh[i] = 0.0
+                    g0[i] = v
+            else:
+                sw = self._sw
+                for i, v in zip(idx, vals, strict=True):
+                    sw[i] = v
 
     def _seed_rhythm(self, mu_new: np.ndarray) -> None:
         """Start a rhythm switched on from rest: (x - y, z) = (0, 0) is an equilibrium (unstable
@@ -476,6 +484,24 @@ class MotorPrimitives:
         S[:, K.MSIGN, :] = np.where(new_fast, sign, S[:, K.MSIGN, :])
         S[:, K.MODE, :] = arr
 
+    def transition_dofs(self, dofs: Sequence[int], modes: Sequence[int]) -> None:
+        """:meth:`transition` for a few DoFs of an unbatched network, in plain Python; the
+        other DoFs keep their modes.  Same effect as :meth:`transition` with the full array
+        (tested equal), for a manager that changes the modes of a handful of DoFs."""
+        if self.batched:
+            raise ValueError("transition_dofs: only for an unbatched network (use transition)")
+        idx = self._dof_index(dofs)
+        new = list(modes)
+        if len(new) != len(idx):
+            raise ValueError(f"mode: expected {len(idx)} values (one per DoF), got {len(new)}")
+        if any(m not in (0, 1, 2) for m in new):
+            raise ValueError("mode: expected 0 (none), 1 (fast) or 2 (stop)")
+        mode, msign, sz = self._smode, self._smsign, self._sz
+        for i, m in zip(idx, new, strict=True):
+            if m == K.MODE_FAST and mode[i] != K.MODE_FAST:
+                msign[i] = 1.0 if sz[i] >= 0.0 else -1.0
+            mode[i] = float(m)
+
     def freeze(self, mask: Any) -> None:
         """Drum hit (Eqs 1-2): hold the masked DoFs where they are; they resume by themselves.
 
@@ -522,14 +548,27 @@ class MotorPrimitives:
         self.t += steps * self.dt
         return out if self.batched else out[:, 0, :]
 
+    _VIEWS = ("_mu", "_amp", "_anorm", "_g0", "_sw", "_sx", "_sy", "_sz", "_sh", "_smode",
+              "_smsign")  # fmt: skip
+
+    def _views(self) -> None:
+        """Memoryviews of the rows that set_dofs and transition_dofs write (item access on a
+        1-D memoryview is the cheapest from plain Python; the arrays are never reallocated)."""
+        P, S = self._P[0], self._S[0]
+        rows = (P[K.MU], P[K.AMP], P[K.ANORM], P[K.G0], P[K.SW], S[K.X], S[K.Y], S[K.Z],
+                S[K.H], S[K.MODE], S[K.MSIGN])  # fmt: skip
+        for name, row in zip(self._VIEWS, rows, strict=True):
+            setattr(self, name, memoryview(row))
+
     def __getstate__(self) -> dict[str, Any]:
         state = self.__dict__.copy()  # memoryviews do not pickle: rebuilt on load
-        del state["_Pm"], state["_Sm"]
+        for name in self._VIEWS:
+            del state[name]
         return state
 
     def __setstate__(self, state: dict[str, Any]) -> None:
         self.__dict__.update(state)
-        self._Pm, self._Sm = memoryview(self._P[0]), memoryview(self._S[0])
+        self._views()
 
     def snapshot(self) -> dict[str, np.ndarray]:
         """A copy of the whole internal state (for reset or comparison)."""

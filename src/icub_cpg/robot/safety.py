@@ -12,8 +12,10 @@ command passes three checks before it reaches the body:
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 
 from icub_cpg.robot.protocol import Kinematics, Reading, Robot
@@ -29,6 +31,29 @@ class SafetyReport:
 
     def as_dict(self) -> dict[str, int]:
         return {"refused": self.refused, "clamped": self.clamped, "rate_limited": self.rate_limited}
+
+
+@numba.njit(cache=True)
+def _limit(t, lower, upper, last, vmax, elapsed, out):  # pragma: no cover - compiled
+    """Checks 1-3 in one pass (the per-call cost of a few numpy operations on 32 entries
+    was a third of the whole control tick's).  Writes the safe command into ``out``;
+    returns 0 for a non-finite target (``out`` untouched), else 1 + 2 (clamped) + 4
+    (rate-limited)."""
+    n = t.shape[0]
+    for i in range(n):
+        if not math.isfinite(t[i]):
+            return 0
+    flags = 1
+    for i in range(n):
+        c = min(max(t[i], lower[i]), upper[i])
+        if c != t[i]:
+            flags |= 2
+        step = vmax[i] * elapsed
+        r = min(max(c, last[i] - step), last[i] + step)
+        if r != c:
+            flags |= 4
+        out[i] = r
+    return flags
 
 
 class SafeRobot:
@@ -85,17 +110,17 @@ class SafeRobot:
             t = np.asarray(targets, dtype=float)
         except (TypeError, ValueError):
             t = None
-        if t is None or t.shape != self._last.shape or not np.isfinite(t).all():
+        if t is None or t.shape != self._last.shape:
             self.report.refused += 1
             return self._last.copy()
-        # minimum/maximum instead of np.clip: the same values (the bounds are ordered and t
-        # is finite) at a third of the per-call cost, called every control tick
-        c = np.minimum(np.maximum(t, self.lower), self.upper)
-        if (c != t).any():
+        r = np.empty_like(self._last)
+        flags = _limit(t, self.lower, self.upper, self._last, self.vmax, self._elapsed, r)
+        if flags == 0:
+            self.report.refused += 1
+            return self._last.copy()
+        if flags & 2:
             self.report.clamped += 1
-        step = self.vmax * self._elapsed
-        r = np.minimum(np.maximum(c, self._last - step), self._last + step)
-        if (r != c).any():
+        if flags & 4:
             self.report.rate_limited += 1
         return r
 
