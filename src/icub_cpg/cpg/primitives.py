@@ -203,6 +203,9 @@ class MotorPrimitives:
             self.set(coupling=coupling)
         if params:
             self.set(**params)
+        # load (or compile) the integrator now, with zero substeps (no change), rather than in
+        # the first step: loading costs ~0.25 s, which a timed control loop would count
+        self._kernel(self._S, self._P, self._CL, self._C, self._h, 0)
 
     # ------------------------------------------------------------------ parameters
     def _broadcast(self, name: str, value: Any) -> np.ndarray:

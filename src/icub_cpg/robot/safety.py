@@ -74,6 +74,8 @@ class SafeRobot:
         q0 = np.asarray(robot.read().q, dtype=float)
         self._last = np.clip(q0, self.lower, self.upper)
         self._elapsed = 0.0
+        # load the compiled filter now rather than in the first command of a timed loop
+        _limit(self._last, self.lower, self.upper, self._last, self.vmax, 0.0, self._last.copy())
 
     @property
     def joint_names(self) -> tuple[str, ...]:
