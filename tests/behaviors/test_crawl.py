@@ -91,6 +91,30 @@ def test_feedback_climbs_the_slope_the_open_loop_does_not() -> None:
     assert flat["distance_m"] < 0.3  # 0.02 m, after turning 135 deg
 
 
+def test_feedback_crawls_further_than_the_open_loop_after_a_push() -> None:
+    # a 3 N s lateral push at mid-run, 20 s, seeds 0-3: neither falls, the feedback gait
+    # covers more (+0.03, -0.03, +0.11, +0.19 m here; +0.066 +- 0.015 m over seeds 0-19)
+    diffs = []
+    for seed in range(4):
+        runs = [crawl_once(CrawlParams(feedback=fb), 20.0, seed=seed, push_ns=3.0)[0]
+                for fb in (True, False)]  # fmt: skip
+        assert all(r.fell_at_s is None for r in runs)
+        fb, ol = (summary(r)["distance_m"] for r in runs)
+        diffs.append(fb - ol)
+    assert np.mean(diffs) > 0.02
+
+
+@pytest.mark.parametrize("degrees", [0.0, 8.0])
+def test_the_swing_end_stop_acts_uphill_only(degrees: float) -> None:
+    # Eq 16's swing-end wait: off on level ground (level_swing_end_stop), on uphill
+    world = Slope(degrees) if degrees else None
+    _, crawler = crawl_once(CrawlParams(), 8.0, world=world, seed=0)
+    x, z = np.array(crawler.log["x"]), np.array(crawler.log["z"])
+    phase = np.arctan2(z, x) / (2 * np.pi) % 1.0
+    swing_stops = int(((np.array(crawler.log["mode"]) == 2) & (phase < 0.5)).sum())
+    assert (swing_stops > 0) == (degrees > 0), swing_stops
+
+
 @pytest.mark.parametrize(("degrees", "scale"), [(0.0, 1.0), (8.0, -0.5)])
 def test_the_crawler_estimates_the_incline_it_crawls_on(degrees: float, scale: float) -> None:
     # from the kinematics, the base orientation and the limbs on the ground (10 s of crawl)
@@ -153,6 +177,7 @@ FIELDS = {
     "touchdown_from": (0.0, 0.5),
     "hopf_rate": (0.1, 5000.0),
     "max_stop_s": (0.0, 5.0),
+    "level_max_stop_s": (0.0, 5.0),
 }
 
 

@@ -24,10 +24,12 @@ Manager:
   stance a limb whose other diagonal pair is not on the ground waits (stop); a limb that lost
   contact late in stance swings now (fast); a limb that touches down in the second half of
   swing goes to stance now (fast); a limb not yet down at the end of swing waits (stop).
-  A stop lasts at most ``max_stop_s``.  A pad that reads no load at the start (the robot rests
-  on all fours, so every limb is loaded) or none through a whole stance (a sensor fault) is
-  distrusted until it reads contact again; its contact is then taken from the phase (stance =
-  on the ground).
+  A stop lasts at most ``max_stop_s``.  On level ground (estimated incline up to
+  ``INCLINE_DEAD_DEG``) the swing-end wait is off and a stance-end stop lasts at most
+  ``level_max_stop_s``: there the wait cost distance and bought nothing.  A pad that reads
+  no load at the start (the robot rests on all fours, so every limb is loaded) or none
+  through a whole stance (a sensor fault) is distrusted until it reads contact again; its
+  contact is then taken from the phase (stance = on the ground).
 """
 
 from __future__ import annotations
@@ -66,6 +68,7 @@ INCLINE_DEAD_DEG = 2.0  # below this estimated incline (deg) the torso roll keep
 # on the flat the estimate reads -0.3 to 1.7 deg at the start (100 seeds: the start posture
 # carries the seeded joint noise) and 0.3 to 1.5 deg while crawling (seeds 0-19, 20 s)
 ROLL_SCALE_MIN = -0.5  # the reversed roll's largest share (see CrawlParams.roll_reversal_deg)
+_INCLINE_DEAD = math.radians(INCLINE_DEAD_DEG)  # level ground up to here (level_max_stop_s)
 
 
 def heading(quat: np.ndarray) -> float:
@@ -149,9 +152,11 @@ class CrawlParams:
     12 seeds 0-11 ended within 10 deg (-4.2 to +9.3), with the diagonals within 0.1 cycle in
     9 of 12 (``experiments/heading_hold.py``; heading change averaged over the last gait
     cycle, see :func:`~icub_cpg.analysis.gait.summarize`).  Those figures are from
-    ``hopf_rate`` 50 and ``max_stop_s`` 0.15; with the current defaults the 12 seeds end
-    within -3.5 to +4.6 deg, never more than 11 deg off during the run, the diagonals within
-    0.05-0.08 cycle."""
+    ``hopf_rate`` 50 and ``max_stop_s`` 0.15; with ``hopf_rate`` 33 and both stops capped
+    at 0.08 s the 12 seeds ended within -3.5 to +4.6 deg, never more than 11 deg off during
+    the run, the diagonals within 0.05-0.08 cycle; with the current level-ground stops
+    (``level_max_stop_s``) within -3.8 to +4.9 deg, never more than 12 deg off, the
+    diagonals within 0.05-0.09 cycle."""
     heading_integral_s: float = 15.0
     """Integral time (s) of the heading hold (0: proportional only).  The integral learns the
     input that cancels the gait's steady drift, which a proportional hold meets only with a
@@ -168,7 +173,9 @@ class CrawlParams:
     """True: each heading correction is a new discrete movement of the torso roll (Eq 3's go
     command restarts, so corrections lag); False: the goal moves without a restart."""
     swing_end_stop: bool = True
-    """Eq 16's swing-to-stance stop: a limb not yet down at the end of swing waits.  Without
+    """Eq 16's swing-to-stance stop: a limb not yet down at the end of swing waits; uphill
+    only (on level ground: ``level_swing_end_stop``).  Measured with the rule everywhere,
+    with ``hopf_rate`` 50: without
     it (10 seeds, 20 s; ``experiments/feedback_rules.py``) the flat distance rose from 1.95
     to 2.06 m and the 8 deg climb from 0.40 to 0.43 m, but 1 of the 10 slope runs fell."""
     fast_force: float = 200.0
@@ -206,14 +213,36 @@ class CrawlParams:
     0.08 cycle on all 12 seeds and the heading within 4.6 deg.  Below about 28 the crawl
     falls (27: 2 of 10 flat runs); 30 and 33 measured alike."""
     max_stop_s: float = 0.08
-    """Longest an Eq 16 stop may hold a limb (s).  Longer waits stretch the stances they hold,
-    and the touch-measured stance follows the command less, so speed tracks the commanded
-    stance less.  Speed sweep (``make report``, 20 runs), Pearson r of speed vs
-    touch-measured stance: with ``hopf_rate`` 50, 0.4 gave -0.85 and 0.15 gave -0.91; with
-    ``hopf_rate`` 30, 0.15 gave -0.82, 0.08 -0.92 and 0 (no stop at all) -0.97.  The price is
-    the climb: with ``hopf_rate`` 50 on the 8 deg slope (10 seeds, 20 s) 0.59 m with 0.4,
-    0.40 m with 0.15 (open loop: -0.74 m); almost all of it is the end-of-swing wait (that
-    wait alone at 0.4 climbed 0.59 m, but one flat run of 10 fell and r was -0.88)."""
+    """Longest an Eq 16 stop may hold a limb (s) uphill (on level ground:
+    ``level_max_stop_s``).  The figures below are from runs with one cap everywhere and
+    the swing-end stop on.  Longer waits stretch the stances they hold, and the
+    touch-measured stance follows the command less, so speed tracks the commanded stance
+    less.  Speed sweep (``make report``, 20 runs), Pearson r of speed vs touch-measured
+    stance: with ``hopf_rate`` 50, 0.4 gave -0.85 and 0.15 gave -0.91; with ``hopf_rate``
+    30, 0.15 gave -0.82, 0.08 -0.92 and 0 (no stop at all) -0.97.  The price is the climb:
+    with ``hopf_rate`` 50 on the 8 deg slope (10 seeds, 20 s) 0.59 m with 0.4, 0.40 m with
+    0.15 (open loop: -0.74 m); almost all of it is the end-of-swing wait (that wait alone at
+    0.4 climbed 0.59 m, but one flat run of 10 fell and r was -0.88).  With the level-ground
+    stops (no swing-end wait, stance-end stops up to 0.2 s) r is -0.96."""
+    level_max_stop_s: float = 0.2
+    """``max_stop_s`` on level ground, where the estimated incline is at most
+    ``INCLINE_DEAD_DEG`` (2 deg), with the swing-end stop off there
+    (``level_swing_end_stop``).  On the level the swing-end stop waits for hands that land
+    within a few hundredths of a second anyway: it held the arms 1.6-1.8 % of the time
+    (about 20 ms per arm and cycle), the stance-end stop 0.1-0.7 % (seeds 0-3, 20 s), and
+    it bought nothing there: with both stops capped at 0.08 s feedback and open loop covered
+    the same (seeds 0-19, 20 s: +0.05 +- 0.04 m flat, +0.03 +- 0.04 m after a 3 N s push).
+    Without the swing-end stop the stance-end stop alone must hold the trot: capped at
+    0.08 s the diagonals left 0.1 cycle in 1 of 12 60 s runs (0.13), at 0.12 s in 2 (0.18,
+    0.12), at 0.2 s in none (0.05-0.09; ``experiments/heading_hold.py``, seeds 0-11).  With
+    0.2 the feedback goes further than the open loop, flat and pushed: +0.093 +- 0.018 m
+    and +0.066 +- 0.015 m, ahead on 18 and 17 of 20 (seeds 0-19); on seeds 20-39, not used
+    to choose, +0.094 +- 0.039 and +0.060 +- 0.023 m, ahead on 14 and 16.  Uphill both
+    stops stay as ``max_stop_s`` and ``swing_end_stop`` set them: without the swing-end stop
+    4 of 20 climbs (seeds 20-39) turned 40-75 deg and one fell; with a 0.2 s cap, one of 40
+    fell."""
+    level_swing_end_stop: bool = False
+    """Eq 16's swing-end stop on level ground (see ``level_max_stop_s``)."""
     contact_on_n: float = 10.0
     """Pad force (N) above which a limb is on the ground."""
     contact_off_n: float = 5.0
@@ -232,6 +261,7 @@ class CrawlParams:
         _check("turn_ratio_gain", self.turn_ratio_gain, -1.9, 1.9)
         _check("turn_roll_gain", self.turn_roll_gain, -2.0, 2.0)
         _check("max_stop_s", self.max_stop_s, 0.0, 5.0)
+        _check("level_max_stop_s", self.level_max_stop_s, 0.0, 5.0)
         _check("touchdown_from", self.touchdown_from, 0.0, 0.5)
         _check("fast_force", self.fast_force, 0.0, 2000.0)
         _check("hopf_rate", self.hopf_rate, 0.1, 5000.0)
@@ -549,7 +579,11 @@ class Crawler:
                 self.incline_log.append((reading.time, math.degrees(self._incline)))
         modes = [NONE] * 4
         if p.feedback:
-            swing_end_stop, late_swing, max_stop = p.swing_end_stop, p.touchdown_from, p.max_stop_s
+            late_swing = p.touchdown_from
+            if self._incline > _INCLINE_DEAD:  # uphill
+                swing_end_stop, max_stop = p.swing_end_stop, p.max_stop_s
+            else:
+                swing_end_stop, max_stop = p.level_swing_end_stop, p.level_max_stop_s
             amp = self._amp
             for i, (ja, jb) in _OTHER_PAIR.items():
                 b = believed[i]
