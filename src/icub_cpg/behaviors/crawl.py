@@ -35,6 +35,7 @@ Manager:
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -297,7 +298,7 @@ class Crawler:
         self._was_stance = [False] * 4
         self._lifted = [False] * 4  # has left the ground during this swing
         self._landed = [False] * 4  # has been on the ground during this stance
-        self._amp = [0.0] * 4  # pitch amplitudes now
+        self._amp: Sequence[float] = (0.0,) * 4  # pitch amplitudes now
         self.shoulder_ratio = 0.64
         self.log: dict[str, list] = {"t": [], "x": [], "z": [], "mode": [], "contact": []}
         self._t0: float | None = None
@@ -316,6 +317,7 @@ class Crawler:
         self._scale = 1.0
         self._steer_key: tuple | None = None  # (params, ramp) of _steer_consts
         self._steer_consts: tuple = ()
+        self._turn_cache: dict[tuple[float, float], tuple] = {}  # see _apply
 
     # ------------------------------------------------------------------ set-up
     def start(self, robot: Robot, reading: Reading) -> None:
@@ -416,15 +418,23 @@ class Crawler:
             self._steer_consts = (p.step_amplitude * max(self._ramp, 0.05), lift,
                                   float(self._goal0[_TORSO_ROLL]))  # fmt: skip
             self._steer_key = key
-        amp_hip, lift, roll0 = self._steer_consts
-        ratio = 1.0 - p.turn_ratio_gain * turn  # left / right step-length ratio
-        left, right = 2.0 * ratio / (1.0 + ratio), 2.0 / (1.0 + ratio)
-        sr = self.shoulder_ratio  # pitch amplitudes
-        amps = [sr * left * amp_hip, sr * right * amp_hip, left * amp_hip, right * amp_hip]
-        mu4 = [a * a if a > 1e-4 else -1.0 for a in amps]
-        gains = [g / max(amps[k], 1e-3) for g, k in zip(lift, _SLAVE_LIMB_L, strict=True)]
-        roll = roll0 + p.turn_roll_gain * self.roll_scale * turn
-        self._amp = [math.sqrt(max(m, 0.0)) for m in mu4]
+            self._turn_cache = {}
+        # the heading hold's turn moves on a 0.01 rad grid: each (turn, roll scale) is
+        # computed once
+        found = self._turn_cache.get((turn, self.roll_scale))
+        if found is None:
+            amp_hip, lift, roll0 = self._steer_consts
+            ratio = 1.0 - p.turn_ratio_gain * turn  # left / right step-length ratio
+            left, right = 2.0 * ratio / (1.0 + ratio), 2.0 / (1.0 + ratio)
+            sr = self.shoulder_ratio  # pitch amplitudes
+            amps = [sr * left * amp_hip, sr * right * amp_hip, left * amp_hip, right * amp_hip]
+            mu4 = tuple(a * a if a > 1e-4 else -1.0 for a in amps)
+            gains = tuple(g / max(amps[k], 1e-3) for g, k in zip(lift, _SLAVE_LIMB_L, strict=True))
+            roll = roll0 + p.turn_roll_gain * self.roll_scale * turn
+            found = (mu4, gains, roll, tuple(math.sqrt(max(m, 0.0)) for m in mu4))
+            if len(self._turn_cache) < 4096:
+                self._turn_cache[turn, self.roll_scale] = found
+        mu4, gains, roll, self._amp = found
         if steer:
             self.mp.set_dofs(_STEER_DOFS, mu=mu4)
             self.mp.set_dofs(_SLAVE_DOF_L, slave_gain=gains)
