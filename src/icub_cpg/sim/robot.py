@@ -165,6 +165,15 @@ class SimRobot:
 
         self._normal = floor_normal(self.model)
         self._root = self.model.body("root_link").id
+        # views made once: each MjData/MjModel attribute access builds a new array object,
+        # and these are read every control tick (the buffers live as long as the data)
+        d = self.data
+        self._qpos, self._qvel, self._ctrl = d.qpos, d.qvel, d.ctrl
+        self._qadr, self._dadr = self.info.qpos_adr, self.info.dof_adr
+        self._aids = self.info.actuator_ids
+        self._root_pos = d.xpos[self._root]
+        self._root_z = d.xmat[self._root].reshape(3, 3)[:, 2]
+        self._floor_pos = self.model.geom_pos[floor]
         self._hits: list[Hit] = []
         self.hit_log: list[Hit] = []
         self.hit_detector = None
@@ -200,12 +209,13 @@ class SimRobot:
         for limb in self._faulty:
             touch[limb] = 0.0
         pos = quat = None
+        qpos = self._qpos
         if self._free:
-            pos, quat = d.qpos[0:3].copy(), d.qpos[3:7].copy()
+            pos, quat = qpos[0:3].copy(), qpos[3:7].copy()
         return Reading(
             time=float(d.time),
-            q=d.qpos[self.info.qpos_adr],  # integer-array indexing copies
-            dq=d.qvel[self.info.dof_adr],
+            q=qpos[self._qadr],  # integer-array indexing copies
+            dq=self._qvel[self._dadr],
             touch=touch,
             base_pos=pos,
             base_quat=quat,
@@ -222,7 +232,7 @@ class SimRobot:
         t = np.asarray(targets, dtype=float)
         if t.shape != (len(JOINT_NAMES),):
             raise ValueError(f"targets: expected shape ({len(JOINT_NAMES)},), got {t.shape}")
-        self.data.ctrl[self.info.actuator_ids] = t
+        self._ctrl[self._aids] = t
 
     def advance(self, dt: float) -> None:
         n = max(1, round(dt / self.model.opt.timestep))
@@ -399,8 +409,7 @@ class SimRobot:
 
     def upright_cosine(self) -> float:
         """Cosine between the root link's z axis and the floor normal (1: trunk upright)."""
-        R = self.data.xmat[self._root].reshape(3, 3)
-        return float(R[:, 2] @ self._normal)
+        return float(self._root_z @ self._normal)
 
     def stayed_up(self, posture: str) -> bool:
         """No torso or head on the floor and the root link in its posture's height band
@@ -434,8 +443,7 @@ class SimRobot:
 
     def torso_height(self) -> float:
         """Height (m) of the root link above the floor, along the floor's normal."""
-        floor_pos = self.model.geom_pos[self._floor]
-        return float(self._normal @ (self.data.xpos[self._root] - floor_pos))
+        return float(self._normal @ (self._root_pos - self._floor_pos))
 
     def record_video(self, path: str | Path, width: int = 640, height: int = 480) -> None:
         """Start recording an MP4 of the run (30 fps) from the tracking camera."""
