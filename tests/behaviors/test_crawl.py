@@ -104,15 +104,15 @@ def test_feedback_crawls_further_than_the_open_loop_after_a_push() -> None:
     assert np.mean(diffs) > 0.02
 
 
-@pytest.mark.parametrize("degrees", [0.0, 8.0])
-def test_the_swing_end_stop_acts_uphill_only(degrees: float) -> None:
-    # Eq 16's swing-end wait: off on level ground (level_swing_end_stop), on uphill
+@pytest.mark.parametrize("degrees", [0.0, 8.0, -8.0])
+def test_the_swing_end_stop_acts_on_slopes_only(degrees: float) -> None:
+    # Eq 16's swing-end wait: off on level ground (level_swing_end_stop), on on slopes up or down
     world = Slope(degrees) if degrees else None
     _, crawler = crawl_once(CrawlParams(), 8.0, world=world, seed=0)
     x, z = np.array(crawler.log["x"]), np.array(crawler.log["z"])
     phase = np.arctan2(z, x) / (2 * np.pi) % 1.0
     swing_stops = int(((np.array(crawler.log["mode"]) == 2) & (phase < 0.5)).sum())
-    assert (swing_stops > 0) == (degrees > 0), swing_stops
+    assert (swing_stops > 0) == (degrees != 0), swing_stops
 
 
 @pytest.mark.parametrize(("degrees", "scale"), [(0.0, 1.0), (8.0, -0.5)])

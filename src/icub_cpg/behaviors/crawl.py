@@ -24,8 +24,8 @@ Manager:
   stance a limb whose other diagonal pair is not on the ground waits (stop); a limb that lost
   contact late in stance swings now (fast); a limb that touches down in the second half of
   swing goes to stance now (fast); a limb not yet down at the end of swing waits (stop).
-  A stop lasts at most ``max_stop_s``.  On level ground (estimated incline up to
-  ``INCLINE_DEAD_DEG``) the swing-end wait is off and a stance-end stop lasts at most
+  A stop lasts at most ``max_stop_s``.  On level ground (estimated incline within
+  ``INCLINE_DEAD_DEG`` either way) the swing-end wait is off and a stance-end stop lasts at most
   ``level_max_stop_s``: there the wait cost distance and bought nothing.  A pad that reads
   no load at the start (the robot rests on all fours, so every limb is loaded) or none
   through a whole stance (a sensor fault) is distrusted until it reads contact again; its
@@ -174,8 +174,8 @@ class CrawlParams:
     """True: each heading correction is a new discrete movement of the torso roll (Eq 3's go
     command restarts, so corrections lag); False: the goal moves without a restart."""
     swing_end_stop: bool = True
-    """Eq 16's swing-to-stance stop: a limb not yet down at the end of swing waits; uphill
-    only (on level ground: ``level_swing_end_stop``).  Measured with the rule everywhere,
+    """Eq 16's swing-to-stance stop: a limb not yet down at the end of swing waits; on
+    slopes (on level ground: ``level_swing_end_stop``).  Measured with the rule everywhere,
     with ``hopf_rate`` 50: without
     it (10 seeds, 20 s; ``experiments/feedback_rules.py``) the flat distance rose from 1.95
     to 2.06 m and the 8 deg climb from 0.40 to 0.43 m, but 1 of the 10 slope runs fell."""
@@ -214,7 +214,7 @@ class CrawlParams:
     0.08 cycle on all 12 seeds and the heading within 4.6 deg.  Below about 28 the crawl
     falls (27: 2 of 10 flat runs); 30 and 33 measured alike."""
     max_stop_s: float = 0.08
-    """Longest an Eq 16 stop may hold a limb (s) uphill (on level ground:
+    """Longest an Eq 16 stop may hold a limb (s) on slopes (on level ground:
     ``level_max_stop_s``).  The figures below are from runs with one cap everywhere and
     the swing-end stop on.  Longer waits stretch the stances they hold, and the
     touch-measured stance follows the command less, so speed tracks the commanded stance
@@ -226,8 +226,8 @@ class CrawlParams:
     0.4 climbed 0.59 m, but one flat run of 10 fell and r was -0.88).  With the level-ground
     stops (no swing-end wait, stance-end stops up to 0.2 s) r is -0.96."""
     level_max_stop_s: float = 0.2
-    """``max_stop_s`` on level ground, where the estimated incline is at most
-    ``INCLINE_DEAD_DEG`` (2 deg), with the swing-end stop off there
+    """``max_stop_s`` on level ground, where the estimated incline is within
+    ``INCLINE_DEAD_DEG`` (2 deg) either way, with the swing-end stop off there
     (``level_swing_end_stop``).  On the level the swing-end stop waits for hands that land
     within a few hundredths of a second anyway: it held the arms 1.6-1.8 % of the time
     (about 20 ms per arm and cycle), the stance-end stop 0.1-0.7 % (seeds 0-3, 20 s), and
@@ -238,10 +238,11 @@ class CrawlParams:
     0.12), at 0.2 s in none (0.05-0.09; ``experiments/heading_hold.py``, seeds 0-11).  With
     0.2 the feedback goes further than the open loop, flat and pushed: +0.093 +- 0.018 m
     and +0.066 +- 0.015 m, ahead on 18 and 17 of 20 (seeds 0-19); on seeds 20-39, not used
-    to choose, +0.094 +- 0.039 and +0.060 +- 0.023 m, ahead on 14 and 16.  Uphill both
-    stops stay as ``max_stop_s`` and ``swing_end_stop`` set them: without the swing-end stop
-    4 of 20 climbs (seeds 20-39) turned 40-75 deg and one fell; with a 0.2 s cap, one of 40
-    fell."""
+    to choose, +0.094 +- 0.039 and +0.060 +- 0.023 m, ahead on 14 and 16.  On slopes both
+    stops stay as ``max_stop_s`` and ``swing_end_stop`` set them.  Uphill without the
+    swing-end stop 4 of 20 climbs (seeds 20-39) turned 40-75 deg and one fell; with a 0.2 s
+    cap, one of 40 fell.  Down an 8 deg slope the level-ground stops fell in 2 of 6 runs
+    (seeds 0-5, 20 s), the slope stops in none."""
     level_swing_end_stop: bool = False
     """Eq 16's swing-end stop on level ground (see ``level_max_stop_s``)."""
     contact_on_n: float = 10.0
@@ -590,7 +591,7 @@ class Crawler:
         modes = [NONE] * 4
         if p.feedback:
             late_swing = p.touchdown_from
-            if self._incline > _INCLINE_DEAD:  # uphill
+            if abs(self._incline) > _INCLINE_DEAD:  # on a slope, up or down
                 swing_end_stop, max_stop = p.swing_end_stop, p.max_stop_s
             else:
                 swing_end_stop, max_stop = p.level_swing_end_stop, p.level_max_stop_s
