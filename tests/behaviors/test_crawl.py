@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -115,6 +116,47 @@ def test_the_swing_end_stop_acts_on_slopes_only(degrees: float) -> None:
     assert (swing_stops > 0) == (degrees != 0), swing_stops
 
 
+def test_speed_changes_while_crawling_without_a_stumble() -> None:
+    # stance 0.904 s for 10 s, then 0.8 s (Crawler.set_params through crawl_once's changes)
+    rec, crawler = crawl_once(CrawlParams(), 20.0, seed=1, changes=[(10.0, {"stance_s": 0.8})])
+    assert rec.fell_at_s is None and crawler.params.stance_s == 0.8
+    a = rec.arrays()
+    t = a["t"] - a["t"][0]
+    before, after = (t >= 3.0) & (t < 10.0), (t >= 13.0)
+    v = [np.linalg.norm(a["base_pos"][m][-1, :2] - a["base_pos"][m][0, :2]) / 7.0
+         for m in (before, after)]  # fmt: skip
+    assert v[1] > 1.1 * v[0]  # 0.134 against 0.111 m/s
+    joint = np.abs(np.diff(a["q"], axis=0)).max(axis=1) / 0.01  # fastest joint, rad/s
+    change = (t[1:] >= 10.0) & (t[1:] < 13.0)
+    assert joint[change].max() <= 1.1 * joint[before[1:]].max()  # no jerk
+    assert a["base_pos"][t >= 10.0, 2].min() > a["base_pos"][before, 2].min() - 0.01  # no dip
+
+
+def test_the_arm_lead_option_shrinks_it_with_longer_stances_and_follows_speed_changes() -> None:
+    from icub_cpg.behaviors.crawl import ARM_LEAD_STANCE_S
+
+    assert Crawler.arm_lead_for(replace(CrawlParams(), stance_s=1.2)) == CrawlParams().arm_lead
+    d = CrawlParams(arm_lead_slope=0.233)  # the option (off by default)
+    assert Crawler.arm_lead_for(d) == d.arm_lead  # the default stance: the lead as given
+    assert Crawler.arm_lead_for(replace(d, stance_s=0.8)) == d.arm_lead
+    slow = replace(d, stance_s=1.2)
+    want = d.arm_lead - d.arm_lead_slope * (1.2 - ARM_LEAD_STANCE_S)
+    assert Crawler.arm_lead_for(slow) == pytest.approx(0.12, abs=1e-3) == want
+    # sent to the running network with a speed change: the coupling entries move with it
+    _, crawler = crawl_once(d, 1.0, seed=0, changes=[(0.5, {"stance_s": 1.2})])
+    phase = crawler.mp.get("coupling_phase")  # cycles; left arm (DoF 0) from left leg (8)
+    assert phase[0, 8] == pytest.approx(want) and phase[8, 0] == pytest.approx(-want)
+
+
+def test_a_change_with_a_bad_name_or_value_is_refused_before_the_run() -> None:
+    with pytest.raises(ValueError, match=r"^stanze:"):
+        crawl_once(CrawlParams(), 1.0, changes=[(0.5, {"stanze": 0.8})])
+    with pytest.raises(ValueError, match=r"^stance_s:"):
+        crawl_once(CrawlParams(), 1.0, changes=[(0.5, {"stance_s": 9.0})])
+    with pytest.raises(ValueError, match=r"^changes:"):
+        crawl_once(CrawlParams(), 1.0, changes=[(2.0, {"stance_s": 0.8})])
+
+
 @pytest.mark.parametrize(("degrees", "scale"), [(0.0, 1.0), (8.0, -0.5)])
 def test_the_crawler_estimates_the_incline_it_crawls_on(degrees: float, scale: float) -> None:
     # from the kinematics, the base orientation and the limbs on the ground (10 s of crawl)
@@ -204,6 +246,11 @@ def test_bad_params_name_the_field(field: str, value: float) -> None:
         (["crawl", "--plot", "gait.txt"], "--plot"),
         (["crawl", "--log", "x.json"], "--log"),
         (["crawl", "--duration", "0"], "--duration"),
+        (["crawl", "--change", "10:stanze=0.8"], "--change"),
+        (["crawl", "--change", "10:stance=9"], "--change"),
+        (["crawl", "--change", "25:stance=0.8"], "--change"),
+        (["crawl", "--change", "ten:stance=0.8"], "--change"),
+        (["crawl", "--change", "10:stance"], "--change"),
     ],
 )
 def test_crawl_bad_input(argv: list[str], flag: str, capsys: pytest.CaptureFixture[str]) -> None:

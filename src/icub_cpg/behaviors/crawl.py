@@ -36,7 +36,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields, replace
 
 import numpy as np
 
@@ -70,6 +70,7 @@ INCLINE_DEAD_DEG = 2.0  # below this estimated incline (deg) the torso roll keep
 # carries the seeded joint noise) and 0.3 to 1.5 deg while crawling (seeds 0-19, 20 s)
 ROLL_SCALE_MIN = -0.5  # the reversed roll's largest share (see CrawlParams.roll_reversal_deg)
 _INCLINE_DEAD = math.radians(INCLINE_DEAD_DEG)  # level ground up to here (level_max_stop_s)
+ARM_LEAD_STANCE_S = 0.904  # the stance duration at which the arm lead is CrawlParams.arm_lead
 
 
 def heading(quat: np.ndarray) -> float:
@@ -113,7 +114,23 @@ class CrawlParams:
     """Gain on Table 1 (Eq 13)."""
     arm_lead: float = 0.189
     """Phase bias (cycles) on the arm-leg couplings: the arms' oscillators run this far ahead
-    of the legs' (0: Table 1 alone)."""
+    of the legs' (0: Table 1 alone); with ``arm_lead_slope``, stances longer than
+    ``ARM_LEAD_STANCE_S`` (0.904 s) get less (:meth:`Crawler.arm_lead_for`)."""
+    arm_lead_slope: float = 0.0
+    """How much less arm lead (cycles per s) each second of stance beyond
+    ``ARM_LEAD_STANCE_S`` gets (0: one lead for every speed, the default).  With one lead
+    the diagonal pairs drift apart as the stance grows: 20 s runs, seeds 4-11, in trot
+    (both diagonals within 0.1 cycle) at 1.0 and 1.2 s of stance: 3 and 0 of 8
+    (``experiments/arm_lead_scan.py``).  The lead that holds the trot falls from 0.18 at
+    0.904 s to 0.12-0.16 at 1.0 s, 0.12-0.14 at 1.1 s and 0.10-0.14 at 1.2 s (scanned at
+    0.08-0.22 cycle, seeds 0-3): about 0.233 cycle per s.  With 0.233, on seeds 4-11, 6,
+    7, 7, 7, 8, 8 of 8 trot at 0.95, 1.0, 1.05, 1.1, 1.15 and 1.2 s, but the hands no
+    longer swing first at the longest stances: at 1.2 s, with 0.12 to 0.15 cycle of lead,
+    a hand lifted up to 0.013-0.041 s after its diagonal knee on some seed (at 1.1 s with
+    0.14, 0.007 s before it at the least), and the hands swinging first is one of the
+    infant features the crawl must show.  So it is not the default: in this gait a trot
+    at long stances and hands leading are at odds.  It is an option for a trot at slow
+    speeds, sent with speed changes while crawling (:meth:`Crawler.set_params`)."""
     turn_ratio_gain: float = -0.176
     """Relative step-length change per rad of turn: left/right ratio ``1 - gain * turn``.
     Negative, so a left turn lengthens the left step: in a candidate gait of the search (gain
@@ -260,6 +277,7 @@ class CrawlParams:
         _check("lift_hip_roll", self.lift_hip_roll, -0.8, 0.8)
         _check("coupling", self.coupling, 0.0, 3.0)
         _check("arm_lead", self.arm_lead, -0.3, 0.3)
+        _check("arm_lead_slope", self.arm_lead_slope, 0.0, 2.0)
         _check("turn_ratio_gain", self.turn_ratio_gain, -1.9, 1.9)
         _check("turn_roll_gain", self.turn_roll_gain, -2.0, 2.0)
         _check("max_stop_s", self.max_stop_s, 0.0, 5.0)
@@ -319,6 +337,7 @@ class Crawler:
         self._steer_key: tuple | None = None  # (params, ramp) of _steer_consts
         self._steer_consts: tuple = ()
         self._turn_cache: dict[tuple[float, float], tuple] = {}  # see _apply
+        self._coupling_now: tuple[float, float] | None = None  # (gain, arm lead) in the network
 
     # ------------------------------------------------------------------ set-up
     def start(self, robot: Robot, reading: Reading) -> None:
@@ -326,12 +345,8 @@ class Crawler:
         self.posture = posture_vector("all_fours", lo, hi)
         self.shoulder_ratio = self._coherence_ratio(robot)
         n = len(CRAWL_DOFS)
-        lead = np.zeros((4, 4))
-        lead[:2, 2:] = self.params.arm_lead  # arm i receiving from leg j: i runs ahead
-        lead[2:, :2] = -self.params.arm_lead
-        mp = MotorPrimitives(n=n, dt=self.control_dt,
-                             coupling=embed(TROT, PITCH, n, gain=self.params.coupling),
-                             coupling_phase=embed(lead, PITCH, n))  # fmt: skip
+        coupling, phase = self._couplings(self.params)
+        mp = MotorPrimitives(n=n, dt=self.control_dt, coupling=coupling, coupling_phase=phase)
         goal0 = SIGN * self.posture[self.dof_index]
         q = SIGN * reading.q[self.dof_index]
         st = mp.state
@@ -393,8 +408,28 @@ class Crawler:
         hand = stride("l_shoulder_pitch", "l_hand")
         return knee / hand
 
+    @staticmethod
+    def arm_lead_for(p: CrawlParams) -> float:
+        """The arm lead (cycles) used at ``p.stance_s`` (see ``CrawlParams.arm_lead_slope``)."""
+        return p.arm_lead - p.arm_lead_slope * max(0.0, p.stance_s - ARM_LEAD_STANCE_S)
+
+    def _couplings(self, p: CrawlParams) -> tuple[np.ndarray, np.ndarray]:
+        """Table 1 with ``p.coupling`` and the arm-leg phase bias, embedded in the network."""
+        n = len(CRAWL_DOFS)
+        lead_now = self.arm_lead_for(p)
+        lead = np.zeros((4, 4))
+        lead[:2, 2:] = lead_now  # arm i receiving from leg j: i runs ahead
+        lead[2:, :2] = -lead_now
+        self._coupling_now = (p.coupling, lead_now)
+        return embed(TROT, PITCH, n, gain=p.coupling), embed(lead, PITCH, n)
+
     def set_params(self, params: CrawlParams) -> None:
-        """Change the high-level inputs while crawling (speed, turn, ...); smooth by design."""
+        """Change the high-level inputs while crawling (speed, turn, ...); smooth by design
+        (amplitudes and goals move through the primitives' own dynamics)."""
+        if (params.coupling, self.arm_lead_for(params)) != self._coupling_now:
+            assert self.mp is not None, "start() first"
+            coupling, phase = self._couplings(params)
+            self.mp.set(coupling=coupling, coupling_phase=phase)
         self._apply(params)
 
     def _apply(
@@ -462,7 +497,12 @@ class Crawler:
         )
 
     def with_changes(self, **changes: float | bool) -> CrawlParams:
-        """The current parameters with some changed (validated)."""
+        """The current parameters with some changed (validated: an unknown name or a bad
+        value raises ValueError naming the field)."""
+        known = {f.name for f in fields(CrawlParams)}
+        for name in changes:
+            if name not in known:
+                raise ValueError(f"{name}: not a crawl parameter (CrawlParams field)")
         return replace(self.params, **changes)
 
     # ------------------------------------------------------------------ control

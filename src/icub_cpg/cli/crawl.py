@@ -6,7 +6,7 @@ import argparse
 import math
 import sys
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -51,8 +51,12 @@ def crawl_once(
     touch_fault: str | None = None,
     video: Path | None = None,
     progress: str | None = None,
+    changes: Sequence[tuple[float, dict[str, Any]]] = (),
 ) -> tuple[CrawlRun, Any]:
-    """Run the crawler once in simulation; returns the record and the behaviour."""
+    """Run the crawler once in simulation; returns the record and the behaviour.
+
+    ``changes``: ``(t, {field: value})`` pairs, ``CrawlParams`` changes sent to the running
+    crawler ``t`` s after the start (``Crawler.set_params``), e.g. a new stance duration."""
     from icub_cpg.behaviors.crawl import Crawler
     from icub_cpg.behaviors.loop import run
     from icub_cpg.cli.sim_commands import start_video
@@ -67,10 +71,18 @@ def crawl_once(
     recording = start_video(robot, video)
     safe = SafeRobot(robot)
     crawler = Crawler(params)
+    pending = sorted(changes, key=lambda c: c[0])
+    for t_change, kw in pending:  # refused before the run, not in the middle of it
+        if not math.isfinite(t_change) or not 0.0 <= t_change <= duration:
+            raise ValueError(f"changes: time {t_change!r} is not within the run (0-{duration} s)")
+        crawler.with_changes(**kw)
     rec = CrawlRun()
     lo, hi = FELL_BAND_M
+    t0 = robot.read().time
 
     def tick(reading: Any) -> bool:
+        while pending and reading.time - t0 >= pending[0][0] - 1e-9:
+            crawler.set_params(crawler.with_changes(**pending.pop(0)[1]))
         rec.t.append(reading.time)
         touch = reading.touch
         rec.touch.append([touch["left_arm"], touch["right_arm"], touch["left_leg"],
@@ -140,6 +152,55 @@ def params_from_args(args: argparse.Namespace) -> Any:
         raise ValueError(f"{flag}:{str(exc).split(':', 1)[1]}") from None
 
 
+CHANGE_NAMES = {"stance": "stance_s", "swing": "swing_s", "step": "step_amplitude",
+                "turn": "turn"}  # fmt: skip
+"""Short names ``--change`` accepts (any ``CrawlParams`` field name works too)."""
+
+
+def parse_changes(
+    specs: Sequence[str], duration: float, params: Any
+) -> list[tuple[float, dict[str, Any]]]:
+    """``--change T:NAME=VALUE[,NAME=VALUE...]`` -> ``(t, {field: value})``, checked against
+    the parameters they would produce (bad input raises ValueError naming ``--change``)."""
+    from dataclasses import fields, replace
+
+    out: list[tuple[float, dict[str, Any]]] = []
+    current = params
+    for spec in specs:
+        when, sep, rest = spec.partition(":")
+        try:
+            t = float(when)
+        except ValueError:
+            t = math.nan
+        if not sep or not rest or not math.isfinite(t) or not 0.0 < t < duration:
+            raise ValueError(f"--change: expected T:NAME=VALUE with 0 < T < {duration:g} s "
+                             f"(e.g. 10:stance=0.8), got {spec!r}")  # fmt: skip
+        kw: dict[str, Any] = {}
+        for item in rest.split(","):
+            name, eq, value = item.partition("=")
+            name = CHANGE_NAMES.get(name.strip(), name.strip())
+            try:
+                if not eq:
+                    raise ValueError
+                kw[name] = (value.strip().lower() in ("1", "true", "yes")
+                            if isinstance(getattr(params, name, None), bool)
+                            else float(value))  # fmt: skip
+            except ValueError:
+                msg = f"--change: expected NAME=VALUE, got {item!r} in {spec!r}"
+                raise ValueError(msg) from None
+        try:
+            known = {f.name for f in fields(current)}
+            bad = [n for n in kw if n not in known]
+            if bad:
+                raise ValueError(f"{bad[0]}: not a crawl parameter (stance, swing, step, turn "
+                                 "or a CrawlParams field)")  # fmt: skip
+            current = replace(current, **kw)
+        except ValueError as exc:
+            raise ValueError(f"--change {spec!r}: {exc}") from None
+        out.append((t, kw))
+    return out
+
+
 def cmd_crawl(args: argparse.Namespace) -> dict[str, Any]:
     from icub_cpg.robot.icub import LIMBS
     from icub_cpg.sim.worlds import Flat, Slope
@@ -153,6 +214,7 @@ def cmd_crawl(args: argparse.Namespace) -> dict[str, Any]:
     if not math.isfinite(args.push) or abs(args.push) > 100:
         raise ValueError(f"--push: expected an impulse within +-100 N s, got {args.push!r}")
     params = params_from_args(args)
+    changes = parse_changes(args.change or [], args.duration, params)
     from icub_cpg.cli.sim_commands import output_path
 
     video = output_path("--video", args.video, (".mp4",))
@@ -161,7 +223,8 @@ def cmd_crawl(args: argparse.Namespace) -> dict[str, Any]:
     world = Slope(args.slope) if args.slope else Flat()
     rec, crawler = crawl_once(params, args.duration, world=world, model=args.model, seed=args.seed,
                               push_ns=args.push, touch_fault=args.touch_fault, video=video,
-                              progress=None if args.json else "crawl")  # fmt: skip
+                              progress=None if args.json else "crawl",
+                              changes=changes)  # fmt: skip
     result = summary(rec)
     if log is not None:
         write_log(log, rec, crawler)
@@ -210,6 +273,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--seed", type=int, default=0, help="start-posture noise seed")
     p.add_argument("--push", type=float, default=0.0, help="lateral impulse at mid-run, N s")
     p.add_argument("--touch-fault", metavar="LIMB", help="this limb's touch reads no contact")
+    p.add_argument("--change", action="append", metavar="T:NAME=VALUE",
+                   help="change a parameter while crawling, T s after the start (repeatable; "
+                        "NAME: stance, swing, step, turn or a CrawlParams field), "
+                        "e.g. 10:stance=0.8")  # fmt: skip
     p.add_argument("--video", help="write an MP4 of the run")
     p.add_argument("--plot", help="write the gait figure (.png/.pdf/.svg)")
     p.add_argument("--log", help="write the trajectories (.npz or .csv)")
@@ -256,7 +323,8 @@ SWEEP_SEEDS = (0, 1, 2, 3)
 """Seeds of each stance setting in the sweep (20 runs in all)."""
 SWEEP_RAMP_S = 3.0
 """The sweep's crawls grow their step over 3 s (``CrawlParams.ramp_s``): started at full
-amplitude, the 0.8 s stance fell at ~2 s."""
+amplitude, the 0.8 s stance fell at ~2 s with an earlier gait.  (The current one does not:
+0 falls in 12 runs without the ramp, seeds 0-11.)"""
 
 
 def speed_sweep(
