@@ -226,10 +226,11 @@ class CrawlParams:
     ``experiments/feedback_rules.py``: 1.95 vs 2.32 m on the flat, 1.92 vs 2.30 m after a
     3 N s push) and its diagonals left 0.1 cycle in 3 of 12 60 s runs
     (``experiments/heading_hold.py``); the open loop's extra distance came from leaving the
-    trot.  With 33 (and ``max_stop_s`` 0.08) feedback and open loop both trot and cover
-    about the same (2.06 vs 2.02 m flat, 2.05 vs 2.03 m pushed), the diagonals stay within
-    0.08 cycle on all 12 seeds and the heading within 4.6 deg.  Below about 28 the crawl
-    falls (27: 2 of 10 flat runs); 30 and 33 measured alike."""
+    trot.  With 33 (and ``max_stop_s`` 0.08 everywhere, the swing-end stop on) feedback
+    and open loop both trot and cover about the same (2.06 vs 2.02 m flat, 2.05 vs 2.03 m
+    pushed), the diagonals stay within 0.08 cycle on all 12 seeds and the heading within
+    4.6 deg; with the level-ground stops the feedback goes further (``level_max_stop_s``).
+    Below about 28 the crawl falls (27: 2 of 10 flat runs); 30 and 33 measured alike."""
     max_stop_s: float = 0.08
     """Longest an Eq 16 stop may hold a limb (s) on slopes (on level ground:
     ``level_max_stop_s``).  The figures below are from runs with one cap everywhere and
