@@ -6,7 +6,7 @@ diagonal pairs' touchdown gaps (cycles, from touch; the trot target is 0.1), how
 are in trot, the mean speed, the smallest lead of a hand's lift-off over its diagonal
 knee's (the hands swing first when it is positive) and the falls.  With ``--schedule``
 each stance runs with the lead the crawler's schedule gives it instead
-(``Crawler.arm_lead_for``).
+(``Crawler.arm_lead_for``, with ``--slope`` as ``arm_lead_slope``).
 
     .venv/bin/python experiments/arm_lead_scan.py                          # the scan, seeds 0-3
     .venv/bin/python experiments/arm_lead_scan.py --schedule --seeds 4 5 6 7 8 9 10 11 \\
@@ -38,9 +38,15 @@ def main() -> None:
                     default=[0.08, 0.1, 0.12, 0.14, 0.16, 0.18, 0.2, 0.22])  # fmt: skip
     ap.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2, 3])
     ap.add_argument("--schedule", action="store_true", help="the crawler's own lead per stance")
+    ap.add_argument(
+        "--slope",
+        type=float,
+        default=0.233,
+        help="arm_lead_slope of --schedule (default 0.233; the crawl's default is 0)",
+    )
     args = ap.parse_args()
     if args.schedule:
-        variants = [{"stance_s": s} for s in args.stances]
+        variants = [{"stance_s": s, "arm_lead_slope": args.slope} for s in args.stances]
     else:
         variants = [{"stance_s": s, "arm_lead": lead, "arm_lead_slope": 0.0}
                     for s in args.stances for lead in args.leads]  # fmt: skip
