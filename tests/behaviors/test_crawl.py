@@ -251,6 +251,7 @@ def test_bad_params_name_the_field(field: str, value: float) -> None:
         (["crawl", "--change", "25:stance=0.8"], "--change"),
         (["crawl", "--change", "ten:stance=0.8"], "--change"),
         (["crawl", "--change", "10:stance"], "--change"),
+        (["crawl", "--change", "10:feedback=maybe"], "--change"),
     ],
 )
 def test_crawl_bad_input(argv: list[str], flag: str, capsys: pytest.CaptureFixture[str]) -> None:

@@ -182,9 +182,13 @@ def parse_changes(
             try:
                 if not eq:
                     raise ValueError
-                kw[name] = (value.strip().lower() in ("1", "true", "yes")
-                            if isinstance(getattr(params, name, None), bool)
-                            else float(value))  # fmt: skip
+                if isinstance(getattr(params, name, None), bool):
+                    word = value.strip().lower()
+                    if word not in ("true", "false", "1", "0", "yes", "no"):
+                        raise ValueError
+                    kw[name] = word in ("true", "1", "yes")
+                else:
+                    kw[name] = float(value)
             except ValueError:
                 msg = f"--change: expected NAME=VALUE, got {item!r} in {spec!r}"
                 raise ValueError(msg) from None
