@@ -16,18 +16,13 @@ each stance runs with the lead the crawler's schedule gives it instead
 from __future__ import annotations
 
 import argparse
+import math
 
 import numpy as np
 
 
-def _gap(phase: dict[str, float | None], a: str, b: str) -> float:
-    if phase[a] is None or phase[b] is None:
-        return float("nan")
-    x = abs(phase[a] - phase[b]) % 1.0
-    return min(x, 1.0 - x)
-
-
 def main() -> None:
+    from icub_cpg.analysis.gait import diagonal_gaps
     from icub_cpg.behaviors.crawl import Crawler, CrawlParams
     from icub_cpg.cli.crawl import run_many
 
@@ -56,8 +51,8 @@ def main() -> None:
     res = iter(run_many(jobs, label="arm lead"))
     for v in variants:
         rows = [next(res) for _ in args.seeds]
-        worst = [max(_gap(r["phase"], "left_arm", "right_leg"),
-                     _gap(r["phase"], "right_arm", "left_leg")) for r in rows]  # fmt: skip
+        worst = [max(math.nan if g is None else g for g in diagonal_gaps(r["phase"]))
+                 for r in rows]  # fmt: skip
         lead = Crawler.arm_lead_for(CrawlParams(**v))
         trot = sum(w <= 0.1 for w in worst)
         speed = np.mean([r["speed_mps"] for r in rows])

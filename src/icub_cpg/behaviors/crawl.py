@@ -299,6 +299,16 @@ class CrawlParams:
                              f"{INCLINE_DEAD_DEG:g}, got {self.roll_reversal_deg!r}")  # fmt: skip
 
 
+def changed(p: CrawlParams, **changes: float | bool) -> CrawlParams:
+    """``p`` with some fields changed, validated: an unknown name or a bad value raises
+    ValueError naming the field."""
+    known = {f.name for f in fields(CrawlParams)}
+    for name in changes:
+        if name not in known:
+            raise ValueError(f"{name}: not a crawl parameter (CrawlParams field)")
+    return replace(p, **changes)
+
+
 class Crawler:
     """The crawling manager and its CPG network; a behaviour for :func:`behaviors.loop.run`."""
 
@@ -444,7 +454,6 @@ class Crawler:
         self.params = p
         turn = p.turn if turn is None else turn
         self._turn_now = turn
-        n = len(CRAWL_DOFS)
         # what does not change with the turn (plain Python: on ~60 % of ticks the heading
         # hold re-sends the amplitudes)
         key = (p, self._ramp)
@@ -477,6 +486,7 @@ class Crawler:
             self.mp.set_dofs(_SLAVE_DOF_L, slave_gain=gains)
             self.mp.set_dofs(_TORSO_ROLL_DOFS, goal=[roll], restart=restart)
             return
+        n = len(CRAWL_DOFS)
         mu = np.full(n, -1.0)
         mu[_PS] = mu4
         gain = np.zeros(n)
@@ -500,11 +510,7 @@ class Crawler:
     def with_changes(self, **changes: float | bool) -> CrawlParams:
         """The current parameters with some changed (validated: an unknown name or a bad
         value raises ValueError naming the field)."""
-        known = {f.name for f in fields(CrawlParams)}
-        for name in changes:
-            if name not in known:
-                raise ValueError(f"{name}: not a crawl parameter (CrawlParams field)")
-        return replace(self.params, **changes)
+        return changed(self.params, **changes)
 
     # ------------------------------------------------------------------ control
     def _contacts(self, reading: Reading) -> np.ndarray:

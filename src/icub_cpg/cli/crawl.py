@@ -162,7 +162,7 @@ def parse_changes(
 ) -> list[tuple[float, dict[str, Any]]]:
     """``--change T:NAME=VALUE[,NAME=VALUE...]`` -> ``(t, {field: value})``, checked against
     the parameters they would produce (bad input raises ValueError naming ``--change``)."""
-    from dataclasses import fields, replace
+    from icub_cpg.behaviors.crawl import changed
 
     out: list[tuple[float, dict[str, Any]]] = []
     current = params
@@ -193,12 +193,7 @@ def parse_changes(
                 msg = f"--change: expected NAME=VALUE, got {item!r} in {spec!r}"
                 raise ValueError(msg) from None
         try:
-            known = {f.name for f in fields(current)}
-            bad = [n for n in kw if n not in known]
-            if bad:
-                raise ValueError(f"{bad[0]}: not a crawl parameter (stance, swing, step, turn "
-                                 "or a CrawlParams field)")  # fmt: skip
-            current = replace(current, **kw)
+            current = changed(current, **kw)
         except ValueError as exc:
             raise ValueError(f"--change {spec!r}: {exc}") from None
         out.append((t, kw))
