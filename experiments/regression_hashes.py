@@ -40,8 +40,14 @@ CRAWLS: dict[str, list[str]] = {
 
 JSON_RUNS: dict[str, list[str]] = {
     "drum_basic": ["drum", "--score", "examples/scores/basic.yaml", "--duration", "8"],
-    "drum_moving": ["drum", "--score", "examples/scores/issue.yaml", "--duration", "8",
-                    "--moving-drums"],  # fmt: skip
+    "drum_moving": [
+        "drum",
+        "--score",
+        "examples/scores/issue.yaml",
+        "--duration",
+        "8",
+        "--moving-drums",
+    ],
     "pose_all_fours": ["pose", "all_fours", "--duration", "2"],
     "pose_sitting": ["pose", "sitting", "--duration", "2"],
 }
