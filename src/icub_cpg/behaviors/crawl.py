@@ -43,7 +43,7 @@ import numpy as np
 from icub_cpg.cpg import TROT, MotorPrimitives, embed
 from icub_cpg.cpg.feedback import NONE, STOP, eq16_mode
 from icub_cpg.robot.icub import CRAWL_DOFS, JOINT_NAMES, LIMBS, posture_vector
-from icub_cpg.robot.protocol import Reading, Robot
+from icub_cpg.robot.protocol import GroundContact, Reading, Robot, find
 
 PITCH = (0, 4, 8, 12)  # pitch oscillators of left_arm, right_arm, left_leg, right_leg
 _PS = slice(0, 13, 4)  # the same, as a slice (views instead of copies)
@@ -377,7 +377,8 @@ class Crawler:
         self._err_int = 0.0  # time integral of the heading error (rad s)
         # the crawl starts on all fours: every limb is on the ground, both sides give a sample
         self._kin = getattr(robot, "kinematics", None)
-        points = getattr(robot, "ground_points", None)
+        ground = find(robot, GroundContact)
+        points = ground.ground_points if ground is not None else None
         # (hand frame, point, knee frame, point) of each side, for the incline estimate
         self._sides = None if not points else tuple(
             (points[LIMBS[h]][0], np.array(points[LIMBS[h]][1]),

@@ -3,8 +3,9 @@
 Behaviours talk to a :class:`Robot` and to nothing else: MuJoCo today, a YARP backend for the
 real iCub later.  Arrays are in the order of ``Robot.joint_names``; SI units, radians.
 
-Optional capabilities (a backend offers them or not; a behaviour that needs one looks for it on
-the robot and, through wrappers such as ``SafeRobot``, on the wrapped ``robot.robot``):
+Optional capabilities (a backend offers them or not) are runtime-checkable protocols; a
+behaviour asks for one with :func:`find`, which looks on the robot and, through wrappers such
+as ``SafeRobot``, on the wrapped ``robot.robot``:
 
 * :class:`Eyes`: ``image(camera)`` -> RGB array and ``camera_info(camera)`` -> :class:`CameraInfo`
   (pinhole intrinsics and where the camera sits on the body).
@@ -12,6 +13,9 @@ the robot and, through wrappers such as ``SafeRobot``, on the wrapped ``robot.ro
   user tells the robot about the kit: names, nominal positions, marker ids and sizes).
 * Hits: a backend with drums puts ``extra["hits"]`` in every :class:`Reading`: a list of
   :class:`Hit` (drum, time, part) heard since the previous read, in time order.
+* :class:`GroundContact`: ``ground_points``, where each hand and knee meets the ground on all
+  fours (the crawler's incline estimate needs it; without it the crawler steers as on level
+  ground).
 * :class:`Kinematics` may also offer ``pose(q, frame)`` and ``solve(frame, target, q0, joints)``
   (inverse kinematics); see :class:`InverseKinematics`.
 """
@@ -20,7 +24,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import NamedTuple, Protocol, runtime_checkable
+from typing import NamedTuple, Protocol, TypeVar, runtime_checkable
 
 import numpy as np
 
@@ -146,6 +150,31 @@ class Instruments(Protocol):
         ...
 
 
+@runtime_checkable
+class GroundContact(Protocol):
+    """Optional: where each hand and knee meets the ground on all fours."""
+
+    @property
+    def ground_points(self) -> Mapping[str, tuple[str, tuple[float, float, float]]]:
+        """Limb name -> (frame, point in that frame's coordinates, m) of its ground contact."""
+        ...
+
+
+C = TypeVar("C")
+
+
+def find(robot: object, kind: type[C]) -> C | None:
+    """The first of ``robot`` and the robots it wraps (``robot.robot``, ...) that offers the
+    capability ``kind`` (a runtime-checkable protocol such as :class:`Eyes`); else None."""
+    seen = 0
+    while robot is not None and seen < 8:
+        if isinstance(robot, kind):
+            return robot
+        robot = getattr(robot, "robot", None)
+        seen += 1
+    return None
+
+
 def capability(robot: object, name: str) -> object | None:
     """``robot``'s method ``name``, looked for through wrappers (``robot.robot``); else None."""
     seen = 0
@@ -193,7 +222,3 @@ class Robot(Protocol):
     def kinematics(self) -> Kinematics:
         """Forward kinematics of this body."""
         ...
-
-    # Optional, read with getattr: ``ground_points``, a mapping limb -> (frame, point in that
-    # frame, m) of where each hand and knee meets the ground on all fours (the crawler's
-    # incline estimate needs it; without it the crawler steers as on level ground).

@@ -94,11 +94,6 @@ class SafeRobot:
         return self.robot.kinematics
 
     @property
-    def ground_points(self) -> dict[str, tuple[str, tuple[float, float, float]]] | None:
-        """The wrapped robot's ``ground_points``, if it has them."""
-        return getattr(self.robot, "ground_points", None)
-
-    @property
     def last_command(self) -> np.ndarray:
         """The last command that reached the robot (a copy)."""
         return self._last.copy()
