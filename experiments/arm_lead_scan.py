@@ -24,7 +24,7 @@ import numpy as np
 def main() -> None:
     from icub_cpg.analysis.gait import diagonal_gaps
     from icub_cpg.behaviors.crawl import Crawler, CrawlParams
-    from icub_cpg.cli.crawl import run_many
+    from icub_cpg.runs.sweep import CrawlJob, run_many
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--stances", type=float, nargs="+",
@@ -47,7 +47,7 @@ def main() -> None:
                     for s in args.stances for lead in args.leads]  # fmt: skip
     for v in variants:
         CrawlParams(**v)  # bad values exit naming the field
-    jobs = [(v, seed, 20.0, 0.0, None, 0.0) for v in variants for seed in args.seeds]
+    jobs = [CrawlJob(v, seed, 20.0) for v in variants for seed in args.seeds]
     res = iter(run_many(jobs, label="arm lead"))
     for v in variants:
         rows = [next(res) for _ in args.seeds]

@@ -14,7 +14,7 @@ import numpy as np
 
 from icub_cpg.analysis.gait import diagonal_gaps, phase_apart
 from icub_cpg.analysis.gait_plots import infant_stats
-from icub_cpg.cli.crawl import INFANT_STANCES, SWEEP_RAMP_S, SWEEP_SEEDS, run_many
+from icub_cpg.runs.sweep import INFANT_STANCES, SWEEP_RAMP_S, SWEEP_SEEDS, CrawlJob, run_many
 
 OUT = Path(__file__).resolve().parent.parent / "docs" / "results"
 SEEDS10 = tuple(range(10))
@@ -50,7 +50,7 @@ def main() -> None:
     jobs, tags = [], []
 
     def add(tag: str, kw: dict, seed: int, T: float, slope: float = 0.0, fault=None, push=0.0):
-        jobs.append((kw, seed, T, slope, fault, push))
+        jobs.append(CrawlJob(kw, seed, T, slope, fault, push))
         tags.append(tag)
 
     for s in (0, 1, 2, 3):

@@ -21,7 +21,7 @@ import json
 
 import numpy as np
 
-from icub_cpg.cli.crawl import run_many
+from icub_cpg.runs.sweep import CrawlJob, run_many
 
 
 def main() -> None:
@@ -38,7 +38,7 @@ def main() -> None:
     conditions = [] if args.no_flat else [("flat", 0.0, 0.0), ("slope 8 deg", 8.0, 0.0)]
     conditions += [(f"push {p:g} N s", 0.0, p) for p in args.push]
     jobs = [
-        (v, s, 20.0, slope, None, push)
+        CrawlJob(v, s, 20.0, slope, None, push)
         for v in variants
         for _, slope, push in conditions
         for s in range(args.first_seed, args.first_seed + args.seeds)

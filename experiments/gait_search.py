@@ -87,8 +87,8 @@ def run_job(job: tuple[dict[str, Any], dict[str, float], tuple]) -> dict[str, An
     kw, joints, (seed, duration, fault, slope, push, extra) = job
     from icub_cpg.analysis.gait import diagonal_gaps
     from icub_cpg.behaviors.crawl import CrawlParams
-    from icub_cpg.cli.crawl import crawl_once, summary
     from icub_cpg.robot import icub
+    from icub_cpg.runs.crawl import crawl_once, summary
     from icub_cpg.sim import model as sim_model
     from icub_cpg.sim.worlds import Flat, Slope
 

@@ -23,8 +23,8 @@ import numpy as np
 def _run(job: tuple[dict[str, Any], int]) -> tuple[float, float, float, bool, float]:
     from icub_cpg.analysis.gait import diagonal_gaps
     from icub_cpg.behaviors.crawl import CrawlParams
-    from icub_cpg.cli.crawl import crawl_once, summary
     from icub_cpg.robot.icub import base_heading
+    from icub_cpg.runs.crawl import crawl_once, summary
 
     kw, seed = job
     rec, _ = crawl_once(CrawlParams(**kw), 60.0, seed=seed)

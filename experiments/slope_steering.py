@@ -14,7 +14,7 @@ from __future__ import annotations
 import argparse
 import json
 
-from icub_cpg.cli.crawl import run_many
+from icub_cpg.runs.sweep import CrawlJob, run_many
 
 
 def main() -> None:
@@ -26,7 +26,7 @@ def main() -> None:
     variant = json.loads(args.variant)
     turns = (0.3, -0.3)
     jobs = [
-        ({**variant, "turn": t}, s, 20.0, incline, None, 0.0)
+        CrawlJob({**variant, "turn": t}, s, 20.0, incline)
         for incline in args.inclines
         for t in turns
         for s in args.seeds

@@ -29,7 +29,7 @@ SETTLE_S = 3.0
 def _run(job: tuple[int, float, float, dict[str, Any]]) -> dict[str, Any]:
     from icub_cpg.analysis.gait import diagonal_gaps, summarize
     from icub_cpg.behaviors.crawl import CrawlParams
-    from icub_cpg.cli.crawl import crawl_once
+    from icub_cpg.runs.crawl import crawl_once
 
     seed, fast, slow, kw = job
     changes = [(SEGMENT_S, {"stance_s": fast}), (2 * SEGMENT_S, {"stance_s": slow})]
@@ -61,7 +61,7 @@ def _run(job: tuple[int, float, float, dict[str, Any]]) -> dict[str, Any]:
 
 def main() -> None:
     from icub_cpg.behaviors.crawl import CrawlParams
-    from icub_cpg.cli.crawl import run_many
+    from icub_cpg.runs.sweep import run_many
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("params", nargs="?", default="{}", help="JSON of CrawlParams changes")
@@ -72,7 +72,7 @@ def main() -> None:
     kw = json.loads(args.params)
     for v in (args.fast, args.slow):
         CrawlParams(**{**kw, "stance_s": v})  # exits with the field named on a bad value
-    res = run_many([(s, args.fast, args.slow, kw) for s in range(args.seeds)], fn=_run,
+    res = run_many([(s, args.fast, args.slow, kw) for s in range(args.seeds)], _run,
                    label="speed changes")  # fmt: skip
     d = CrawlParams().stance_s
     print(f"stance {d:g} s -> {args.fast:g} s at {SEGMENT_S:g} s -> {args.slow:g} s at "

@@ -11,7 +11,7 @@ change (deg, positive = left) of each run.
 from __future__ import annotations
 
 from icub_cpg.behaviors.crawl import CrawlParams
-from icub_cpg.cli.crawl import run_many
+from icub_cpg.runs.sweep import CrawlJob, run_many
 
 
 def main() -> None:
@@ -27,11 +27,11 @@ def main() -> None:
     jobs, labels = [], []
     for label, kw in cases.items():
         for seed in (0, 1):
-            jobs.append(({**kw, "turn": 0.3}, seed, 30.0, 0.0, None, 0.0))
+            jobs.append(CrawlJob({**kw, "turn": 0.3}, seed, 30.0))
             labels.append(f"turn +0.3, {label}")
     flipped = {"turn_roll_gain": roll, "turn_ratio_gain": ratio}
     for seed in (0, 1):
-        jobs.append((flipped, seed, 60.0, 0.0, None, 0.0))
+        jobs.append(CrawlJob(flipped, seed, 60.0))
         labels.append("heading hold, both gains positive, 60 s")
     for label, r in zip(labels, run_many(jobs, label="steering"), strict=True):
         print(f"{label:55s} seed {r['seed']}: heading {r['heading_change_deg']:+6.1f} deg, "

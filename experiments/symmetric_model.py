@@ -158,7 +158,7 @@ def symmetrize(model: Any, changes: tuple[str, ...]) -> None:
 def _run(job: tuple[str, int]) -> float:
     import icub_cpg.sim.robot as sim_robot
     from icub_cpg.behaviors.crawl import CrawlParams
-    from icub_cpg.cli.crawl import crawl_once, summary
+    from icub_cpg.runs.crawl import crawl_once, summary
     from icub_cpg.sim.worlds import build_world
 
     variant, seed = job

@@ -113,12 +113,12 @@ def bench_physics(duration: float = 10.0, repeats: int = 3) -> dict[str, float]:
     return {"physics_only_realtime_factor": best, "physics_timestep_s": robot.model.opt.timestep}
 
 
-def bench_crawl(duration: float = 20.0, repeats: int = 3) -> dict[str, float]:
+def bench_crawl(duration: float = 20.0, repeats: int = 3) -> dict[str, float | bool]:
     """Full crawl (physics + controller + sensing, no video): sim s per wall s, best of
     ``repeats`` runs (the same trajectory each time), like the physics-only figure; and the
     share of the wall time spent in the behaviour (manager + CPG), measured in that run."""
     from icub_cpg.behaviors.crawl import CrawlParams
-    from icub_cpg.cli.crawl import crawl_once
+    from icub_cpg.runs.crawl import crawl_once
 
     crawl_once(CrawlParams(), 1.0)  # load the jitted kernels and the model cache first
     runs = [crawl_once(CrawlParams(), duration)[0] for _ in range(repeats)]
@@ -126,5 +126,5 @@ def bench_crawl(duration: float = 20.0, repeats: int = 3) -> dict[str, float]:
     return {
         "crawl_realtime_factor": best.realtime_factor,
         "crawl_controller_share": best.controller_share,
-        "crawl_fell": float(best.fell_at_s is not None),
+        "crawl_fell": best.ended_by is not None,
     }

@@ -11,8 +11,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from icub_cpg.behaviors.crawl import Crawler, CrawlParams, heading
-from icub_cpg.cli.crawl import crawl_once, summary
 from icub_cpg.cli.main import main
+from icub_cpg.runs.crawl import crawl_once, summary
 from icub_cpg.sim.worlds import Slope
 
 
@@ -85,7 +85,7 @@ def test_feedback_climbs_the_slope_the_open_loop_does_not() -> None:
     # roll steering reversed for the incline); open loop it turns across the slope and stays
     closed, _ = crawl_once(CrawlParams(feedback=True), 20.0, world=Slope(8.0), seed=0)
     opened, _ = crawl_once(CrawlParams(feedback=False), 20.0, world=Slope(8.0), seed=0)
-    assert closed.fell_at_s is None
+    assert closed.ended_by is None
     up, flat = summary(closed), summary(opened)
     assert up["distance_m"] > 1.0  # 1.31 m on this seed; 1.30 m over seeds 20-39
     assert abs(up["heading_change_deg"]) < 20.0  # -8 deg on this seed
@@ -99,7 +99,7 @@ def test_feedback_crawls_further_than_the_open_loop_after_a_push() -> None:
     for seed in range(4):
         runs = [crawl_once(CrawlParams(feedback=fb), 20.0, seed=seed, push_ns=3.0)[0]
                 for fb in (True, False)]  # fmt: skip
-        assert all(r.fell_at_s is None for r in runs)
+        assert all(r.ended_by is None for r in runs)
         fb, ol = (summary(r)["distance_m"] for r in runs)
         diffs.append(fb - ol)
     assert np.mean(diffs) > 0.02
@@ -119,7 +119,7 @@ def test_the_swing_end_stop_acts_on_slopes_only(degrees: float) -> None:
 def test_speed_changes_while_crawling_without_a_stumble() -> None:
     # stance 0.904 s for 10 s, then 0.8 s (Crawler.set_params through crawl_once's changes)
     rec, crawler = crawl_once(CrawlParams(), 20.0, seed=1, changes=[(10.0, {"stance_s": 0.8})])
-    assert rec.fell_at_s is None and crawler.params.stance_s == 0.8
+    assert rec.ended_by is None and crawler.params.stance_s == 0.8
     a = rec.arrays()
     t = a["t"] - a["t"][0]
     before, after = (t >= 3.0) & (t < 10.0), (t >= 13.0)
@@ -190,7 +190,7 @@ def test_a_roll_reversal_inside_the_dead_zone_or_out_of_range_is_refused(value: 
 def test_touch_fault_on_the_left_arm_is_survived() -> None:
     rec, crawler = crawl_once(CrawlParams(), 20.0, seed=0, touch_fault="left_arm")
     assert crawler.faulty_at_start == ["left_arm"]
-    assert rec.fell_at_s is None
+    assert rec.ended_by is None
     assert summary(rec)["distance_m"] > 0.5
 
 

@@ -12,13 +12,6 @@ import sys
 from collections.abc import Sequence
 from typing import Any, NoReturn
 
-SIM_FIGURES: dict[str, tuple[str, str]] = {
-    "infant-features": ("infant_features_figure", "running the speed sweep (20 simulated runs)"),
-    "slope-steering": ("slope_steering_figure", "crawling up the 8 deg slope (12 simulated runs)"),
-}
-"""Figures drawn from simulated runs (they take a while): name -> (function of
-``cli.crawl``, what is printed while it runs)."""
-
 
 class UsageError(Exception):
     """Bad user input: reported on one line, exit status 2."""
@@ -51,6 +44,7 @@ def _emit(result: dict[str, Any], as_json: bool) -> None:
 
 def cmd_figure(args: argparse.Namespace) -> int:
     from icub_cpg.analysis.figures import FIGURES
+    from icub_cpg.runs.figures import SIM_FIGURES
 
     known = (*FIGURES, *SIM_FIGURES)
     if args.name not in known:
@@ -59,11 +53,9 @@ def cmd_figure(args: argparse.Namespace) -> int:
 
     out = output_path("--out", args.out, (".png", ".pdf", ".svg"))
     if args.name in SIM_FIGURES:
-        from icub_cpg.cli import crawl
-
         function, doing = SIM_FIGURES[args.name]
         print(f"{doing} ...", file=sys.stderr)
-        fig = getattr(crawl, function)()
+        fig = function()
     else:
         fig = FIGURES[args.name]()
     fig.savefig(out, dpi=args.dpi)
@@ -86,6 +78,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
 
 def build_parser() -> argparse.ArgumentParser:
     from icub_cpg.analysis.figures import FIGURES
+    from icub_cpg.runs.figures import SIM_FIGURES
 
     p = _Parser(prog="icub-cpg", description="CPG control of the iCub (RobotCub D3.8).")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)

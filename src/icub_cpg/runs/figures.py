@@ -1,0 +1,62 @@
+"""Figures drawn from simulated crawls (they take a while: many runs on Dask)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+from matplotlib.figure import Figure
+
+from icub_cpg.runs.sweep import run_many, speed_sweep
+
+SLOPE_FIGURE_RUNS: tuple[tuple[str, dict[str, Any]], ...] = (
+    ("feedback, incline-aware steering (default)", {}),
+    ("feedback, level-ground steering", {"roll_reversal_deg": 0.0}),
+    ("open loop", {"feedback": False}),
+)
+"""The variants of the slope-steering figure (label, ``CrawlParams`` changes)."""
+
+
+def _slope_job(job: tuple[dict[str, Any], int, float, float]) -> dict[str, Any]:
+    from icub_cpg.behaviors.crawl import CrawlParams
+    from icub_cpg.robot.icub import base_heading
+    from icub_cpg.runs.crawl import crawl_once
+    from icub_cpg.sim.worlds import Slope
+
+    kw, seed, duration, degrees = job
+    ep, crawler = crawl_once(CrawlParams(**kw), duration, world=Slope(degrees), seed=seed)
+    a = ep.arrays()
+    heading = np.unwrap(base_heading(a["base_quat"]))
+    return {"params": kw, "seed": seed, "t": a["t"], "xy": a["base_pos"][:, :2],
+            "heading_deg": np.degrees(heading - heading[0]), "fell_at_s": ep.ended_at_s,
+            "incline": np.array(crawler.incline_log).reshape(-1, 2)}  # fmt: skip
+
+
+def slope_steering_figure(
+    seeds: Sequence[int] = (0, 1, 2, 3), duration: float = 20.0, degrees: float = 8.0
+) -> Figure:
+    """Crawl up the slope with each of :data:`SLOPE_FIGURE_RUNS` and draw paths, headings
+    and the crawler's incline estimate."""
+    from icub_cpg.analysis.gait_plots import slope_figure
+
+    jobs = [(kw, s, duration, degrees) for _, kw in SLOPE_FIGURE_RUNS for s in seeds]
+    res = run_many(jobs, fn=_slope_job, label="slope runs")
+    n = len(seeds)
+    groups = [(label, res[i * n : (i + 1) * n]) for i, (label, _) in enumerate(SLOPE_FIGURE_RUNS)]
+    return slope_figure(groups, degrees)
+
+
+def infant_features_figure() -> Figure:
+    """Run the speed sweep and draw speed vs stance duration and swing duration vs speed."""
+    from icub_cpg.analysis.gait_plots import infant_figure
+
+    return infant_figure(speed_sweep())
+
+
+SIM_FIGURES: dict[str, tuple[Any, str]] = {
+    "infant-features": (infant_features_figure, "running the speed sweep (20 simulated runs)"),
+    "slope-steering": (slope_steering_figure, "crawling up the 8 deg slope (12 simulated runs)"),
+}
+"""Figures drawn from simulated runs: name -> (function returning the figure, what is printed
+while it runs)."""
