@@ -1,126 +1,209 @@
-"""Every measurement behind the crawling results, in one run: writes docs/results/crawl.json
-and docs/results/crawl.md.  Takes 1-2 min on 2 cores:
+"""Every measurement behind the crawling results, in one run, on held-out seeds: writes
+docs/results/crawl.json and docs/results/crawl.md (the targets table first, then every run).
+About 3 min on 2 cores (``make report``):
 
-    .venv/bin/python experiments/crawl_report.py
+    .venv/bin/python experiments/crawl_report.py [--scheduler tcp://HOST:PORT]
 """
 
 from __future__ import annotations
 
+import argparse
 import json
 import math
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from icub_cpg.analysis.gait import diagonal_gaps, phase_apart
 from icub_cpg.analysis.gait_plots import infant_stats
-from icub_cpg.runs.sweep import INFANT_STANCES, SWEEP_RAMP_S, SWEEP_SEEDS, CrawlJob, run_many
+from icub_cpg.runs.seeds import TUNING_SEEDS, holdout
+from icub_cpg.runs.sweep import INFANT_STANCES, SWEEP_RAMP_S, CrawlJob, run_many
 
 OUT = Path(__file__).resolve().parent.parent / "docs" / "results"
-SEEDS10 = tuple(range(10))
+LONG = holdout(8)  # the 60 s runs on the flat
+PAIRED = holdout(10, first=8)  # feedback on and off, slope / push / flat
+FEW = holdout(4, first=18)  # turns, touch faults (2 of them), the speed sweep
+PAIRS = {"LA-RL": ("left_arm", "right_leg"), "RA-LL": ("right_arm", "left_leg"),
+         "LA-RA": ("left_arm", "right_arm"), "LL-RL": ("left_leg", "right_leg"),
+         "LA-LL": ("left_arm", "left_leg"), "RA-RL": ("right_arm", "right_leg")}  # fmt: skip
+Run = dict[str, Any]
 
 
-def _rate(rs: list[dict]) -> dict:
-    return {
-        "runs": len(rs),
-        "falls": sum(r["fell"] for r in rs),
-        "distance_m_mean": float(np.mean([r["distance_m"] for r in rs])),
-        "distance_m_min": float(np.min([r["distance_m"] for r in rs])),
-        "in_trot": sum(_in_trot(r) for r in rs if not r["fell"]),
-        "cycle_s_mean": float(np.nanmean([r["cycle_s"] or math.nan for r in rs])),
-    }
+def jobs() -> tuple[list[CrawlJob], list[str]]:
+    """Every run of the report and its group tag."""
+    out: list[tuple[str, CrawlJob]] = []
+    out += [("flat_60s", CrawlJob({}, s, 60.0)) for s in LONG]
+    for fb in (True, False):
+        for s in PAIRED:
+            out.append((f"slope8_fb{int(fb)}", CrawlJob({"feedback": fb}, s, 20.0, 8.0)))
+            out.append((f"push3_fb{int(fb)}", CrawlJob({"feedback": fb}, s, 20.0, push_ns=3.0)))
+            out.append((f"flat_fb{int(fb)}", CrawlJob({"feedback": fb}, s, 20.0)))
+    for t in (0.3, -0.3):
+        out += [(f"turn{t:+.1f}", CrawlJob({"turn": t}, s, 30.0)) for s in FEW]
+    for limb in ("left_arm", "right_arm", "left_leg", "right_leg"):
+        out += [(f"fault_{limb}", CrawlJob({}, s, 30.0, touch_fault=limb)) for s in FEW[:2]]
+    for st in INFANT_STANCES:
+        kw = {"stance_s": st, "ramp_s": SWEEP_RAMP_S}
+        out += [(f"speed_{st}", CrawlJob(kw, s, 20.0)) for s in FEW]
+    return [j for _, j in out], [t for t, _ in out]
 
 
-_PAIRS = {"LA-RL": ("left_arm", "right_leg"), "RA-LL": ("right_arm", "left_leg"),
-          "LA-RA": ("left_arm", "right_arm"), "LL-RL": ("left_leg", "right_leg"),
-          "LA-LL": ("left_arm", "left_leg"), "RA-RL": ("right_arm", "right_leg")}  # fmt: skip
-
-
-def _trot(r: dict) -> dict:
-    """Phase difference (cycles, 0-0.5) of each limb pair, from the touchdown phases."""
-    return {name: phase_apart(r["phase"], a, b) for name, (a, b) in _PAIRS.items()}
-
-
-def _in_trot(r: dict) -> bool:
+def in_trot(r: Run) -> bool:
     """Both diagonal pairs touch down within 0.1 cycle of each other."""
     return all(d is not None and d <= 0.1 for d in diagonal_gaps(r["phase"]))
 
 
-def main() -> None:
-    jobs, tags = [], []
+def _span(values: list[float], unit: str = "", digits: int = 3) -> str:
+    vals = [v for v in values if v is not None and math.isfinite(v)]
+    if not vals:
+        return "-"
+    lo, hi = min(vals), max(vals)
+    return f"{lo:.{digits}g}{unit}" if lo == hi else f"{lo:.{digits}g} to {hi:.{digits}g}{unit}"
 
-    def add(tag: str, kw: dict, seed: int, T: float, slope: float = 0.0, fault=None, push=0.0):
-        jobs.append(CrawlJob(kw, seed, T, slope, fault, push))
-        tags.append(tag)
 
-    for s in (0, 1, 2, 3):
-        add("default_60s", {}, s, 60.0)
-    for fb in (True, False):
-        for s in SEEDS10:
-            add(f"slope8_fb{int(fb)}", {"feedback": fb}, s, 20.0, slope=8.0)
-            add(f"push3_fb{int(fb)}", {"feedback": fb}, s, 20.0, push=3.0)
-            add(f"flat_fb{int(fb)}", {"feedback": fb}, s, 20.0)
-    for t in (0.3, -0.3):
-        for s in (0, 1, 2, 3):
-            add(f"turn{t:+.1f}", {"turn": t}, s, 30.0)
-    for limb in ("left_arm", "right_arm", "left_leg", "right_leg"):
-        for s in (0, 1):
-            add(f"fault_{limb}", {}, s, 30.0, fault=limb)
-    for st in INFANT_STANCES:
-        for s in SWEEP_SEEDS:
-            add(f"speed_{st}", {"stance_s": st, "ramp_s": SWEEP_RAMP_S}, s, 20.0)
-    results = run_many(jobs, label="crawl report")
-    by: dict[str, list[dict]] = {}
-    for tag, r in zip(tags, results, strict=True):
-        by.setdefault(tag, []).append(r)
-    report = {"runs": by}
-    compared = ("slope8", "push3", "flat_fb")
-    report["feedback_pays"] = {k: _rate(by[k]) for k in by if k.startswith(compared)}
-    report["infant"] = infant_stats([r for k in by if k.startswith("speed_") for r in by[k]])
-    report["trot"] = {tag: [_trot(r) for r in by[tag]] for tag in ("default_60s",)}
-    OUT.mkdir(parents=True, exist_ok=True)
-    (OUT / "crawl.json").write_text(json.dumps(report, indent=1, default=str))
+def _paired(fb: list[Run], ol: list[Run]) -> tuple[float, float, int]:
+    """Mean and standard error of feedback minus open-loop distance, and how often ahead."""
+    d = np.array([a["distance_m"] - b["distance_m"] for a, b in zip(fb, ol, strict=True)])
+    se = float(d.std(ddof=1) / math.sqrt(len(d))) if len(d) > 1 else math.nan
+    return float(d.mean()), se, int((d > 0).sum())
 
-    def fmt(v):
-        if v is None or (isinstance(v, float) and not math.isfinite(v)):
-            return "-"
-        return f"{v:.3g}" if isinstance(v, float) else str(v)
 
+def targets(by: dict[str, list[Run]], infant: dict[str, float]) -> list[tuple[str, str, bool]]:
+    """(target, measured, met) for every crawling target."""
+    rows: list[tuple[str, str, bool]] = []
+    flat = by["flat_60s"]
+    ok = [r for r in flat if not r["fell"] and r["speed_mps"] >= 0.05
+          and abs(r["heading_change_deg"]) <= 10.0]  # fmt: skip
+    rows.append((
+        f"flat, defaults, 60 s ({len(flat)} seeds): no fall, >= 0.05 m/s, heading within "
+        "+-10 deg",
+        f"{len(ok)} of {len(flat)}; {sum(r['fell'] for r in flat)} falls; speed "
+        f"{_span([r['speed_mps'] for r in flat], ' m/s')}; heading "
+        f"{_span([r['heading_change_deg'] for r in flat], ' deg', 2)}",
+        len(ok) == len(flat),
+    ))  # fmt: skip
+    fast = by["speed_0.8"]
+    rows.append((
+        "fastest setting (stance 0.8 s) >= 0.10 m/s without falling",
+        f"{_span([r['speed_mps'] for r in fast], ' m/s')}; {sum(r['fell'] for r in fast)} falls",
+        all(not r["fell"] and r["speed_mps"] >= 0.10 for r in fast),
+    ))  # fmt: skip
+    trot = [r for r in flat if not r["fell"]]
+    lr = [phase_apart(r["phase"], *PAIRS[k]) for r in trot for k in ("LA-RA", "LL-RL")]
+    fh = [phase_apart(r["phase"], *PAIRS[k]) for r in trot for k in ("LA-LL", "RA-RL")]
+    gaps = [g for r in trot for g in diagonal_gaps(r["phase"])]
+    good = sum(in_trot(r) for r in trot)
+    sides_ok = all(v is not None and abs(v - 0.5) <= 0.1 for v in lr + fh)
+    rows.append((
+        "trot (60 s runs): diagonals within 0.1 cycle; left/right and fore/hind 0.5 +- 0.1",
+        f"diagonals within 0.1 in {good} of {len(trot)} (gaps {_span(gaps)}); left/right "
+        f"{_span(lr)}; fore/hind {_span(fh)}",
+        good == len(trot) and sides_ok,
+    ))  # fmt: skip
+    lead = [r["hands_lead_s"] for r in flat]
+    rows.append((
+        "hands swing first (60 s runs)",
+        f"hands lift {_span(lead, ' s')} before their diagonal knees",
+        all(v is not None and v > 0 for v in lead),
+    ))  # fmt: skip
+    sweep = [r for k in by if k.startswith("speed_") for r in by[k]]
+    duty = [v for r in sweep for v in r["duty_factor"].values()]
+    rows.append((
+        "duty factor >= 0.5 on every limb at every speed of the sweep",
+        f"{_span(duty)} ({len(sweep)} runs)",
+        all(v is not None and v >= 0.5 for v in duty),
+    ))  # fmt: skip
+    rows.append((
+        "swing duration constant across speeds (CV <= 10 %)",
+        f"CV {100 * infant['swing_cv']:.1f} % over stance {INFANT_STANCES[0]}-"
+        f"{INFANT_STANCES[-1]} s ({infant['runs']} runs, {infant['fell']} falls)",
+        infant["swing_cv"] <= 0.10,
+    ))  # fmt: skip
+    rows.append((
+        "speed vs measured stance duration, Pearson r <= -0.9",
+        f"r = {infant['pearson_speed_stance']:.2f}; speeds {infant['speed_min_mps']:.3f}-"
+        f"{infant['speed_max_mps']:.3f} m/s",
+        infant["pearson_speed_stance"] <= -0.9,
+    ))  # fmt: skip
+    for cond, label in (("slope8", "8 deg slope"), ("push3", "3 N s push"), ("flat", "flat")):
+        fb, ol = by[f"{cond}_fb1"], by[f"{cond}_fb0"]
+        mean, se, ahead = _paired(fb, ol)
+        falls = sum(r["fell"] for r in fb), sum(r["fell"] for r in ol)
+        rows.append((
+            f"feedback pays, {label}, {len(fb)} seeds x 20 s: no falls, further than open loop",
+            f"{np.mean([r['distance_m'] for r in fb]):.2f} m against "
+            f"{np.mean([r['distance_m'] for r in ol]):.2f} m; paired difference {mean:+.3f} +- "
+            f"{se:.3f} m, ahead on {ahead} of {len(fb)}; falls {falls[0]} and {falls[1]}",
+            falls == (0, 0) and mean > 0,
+        ))  # fmt: skip
+    return rows
+
+
+def _fmt(v: object) -> str:
+    if v is None or (isinstance(v, float) and not math.isfinite(v)):
+        return "-"
+    return f"{v:.3g}" if isinstance(v, float) else str(v)
+
+
+def markdown(by: dict[str, list[Run]], rows: list[tuple[str, str, bool]]) -> str:
+    """docs/results/crawl.md."""
+    tuning = f"{TUNING_SEEDS[0]}-{TUNING_SEEDS[-1]}"
+    used = sorted({r["seed"] for rs in by.values() for r in rs})
     lines = [
         "# Crawling results",
         "",
-        "Produced by `.venv/bin/python experiments/crawl_report.py`.",
+        "Written by `make report` (`.venv/bin/python experiments/crawl_report.py`); do not edit.",
+        f"Seeds {used[0]}-{used[-1]}, held out (`icub_cpg.runs.seeds`): the defaults were "
+        f"chosen on seeds {tuning}.",
         "",
-        "| runs | seed | distance m | speed m/s | heading deg | fell (s) | duty min | "
-        "phase LA/RA/RL vs LL | hands lead s | radius m | rt factor | ctrl share |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "## Targets",
+        "",
+        "| target | measured | met |",
+        "|---|---|---|",
     ]
+    lines += [f"| {t} | {m} | {'yes' if ok else '**no**'} |" for t, m, ok in rows]
+    lines += ["", "## Every run", "",
+              "| group | seed | distance m | speed m/s | heading deg | fell (s) | duty min | "
+              "phase LA/RA/RL vs LL | hands lead s | radius m | rt factor | ctrl share |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|"]  # fmt: skip
     for tag, rs in by.items():
         for r in rs:
             duty = [v for v in r["duty_factor"].values() if v is not None]
-            ph = "/".join(fmt(r["phase"][k]) for k in ("left_arm", "right_arm", "right_leg"))
-            fell = fmt(r["fell_at_s"]) if r["fell"] else "no"
-            cells = [tag, r["seed"], fmt(r["distance_m"]), fmt(r["speed_mps"]),
-                     fmt(r["heading_change_deg"]), fell, fmt(min(duty) if duty else None), ph,
-                     fmt(r["hands_lead_s"]), fmt(r["turning_radius_m"]),
-                     fmt(r["realtime_factor"]), fmt(r["controller_share"])]  # fmt: skip
+            ph = "/".join(_fmt(r["phase"][k]) for k in ("left_arm", "right_arm", "right_leg"))
+            fell = _fmt(r["fell_at_s"]) if r["fell"] else "no"
+            cells = [tag, r["seed"], _fmt(r["distance_m"]), _fmt(r["speed_mps"]),
+                     _fmt(r["heading_change_deg"]), fell, _fmt(min(duty) if duty else None), ph,
+                     _fmt(r["hands_lead_s"]), _fmt(r["turning_radius_m"]),
+                     _fmt(r["realtime_factor"]), _fmt(r["controller_share"])]  # fmt: skip
             lines.append("| " + " | ".join(str(c) for c in cells) + " |")
-    lines += ["", "## Feedback on vs off (10 seeds, 20 s)", "",
-              "In trot: runs whose diagonal pairs both touch down within 0.1 cycle.", "",
-              "| condition | falls | mean distance m | in trot | mean cycle s |",
-              "|---|---|---|---|---|"]  # fmt: skip
-    for k, v in report["feedback_pays"].items():
-        trot = f"{v['in_trot']}/{v['runs'] - v['falls']}"
-        lines.append(f"| {k} | {v['falls']}/{v['runs']} | {v['distance_m_mean']:.3f} | "
-                     f"{trot} | {v['cycle_s_mean']:.2f} |")  # fmt: skip
-    lines += ["", "## Trot timing (defaults, 60 s): phase differences in cycles, touchdowns", "",
-              "| seed | LA-RL | RA-LL | LA-RA | LL-RL | LA-LL | RA-RL |",
-              "|---|---|---|---|---|---|---|"]  # fmt: skip
-    for r, tr in zip(by["default_60s"], report["trot"]["default_60s"], strict=True):
-        lines.append(f"| {r['seed']} | " + " | ".join(fmt(tr[k]) for k in _PAIRS) + " |")
-    lines += ["", "## Infant features (speed sweep)", "", json.dumps(report["infant"], indent=1)]
-    (OUT / "crawl.md").write_text("\n".join(lines) + "\n")
-    print((OUT / "crawl.md").read_text())
+    lines += ["", "## Trot timing (defaults, 60 s): touchdown phase differences, cycles", "",
+              "| seed | " + " | ".join(PAIRS) + " |", "|---" * (len(PAIRS) + 1) + "|"]  # fmt: skip
+    for r in by["flat_60s"]:
+        gaps = [_fmt(phase_apart(r["phase"], *PAIRS[k])) for k in PAIRS]
+        lines.append(f"| {r['seed']} | " + " | ".join(gaps) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def main(argv: list[str] | None = None, run: Callable[..., list[Run]] = run_many) -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n", 1)[0])
+    ap.add_argument("--scheduler", help="a running Dask scheduler (default: a local cluster)")
+    args = ap.parse_args(argv)
+    todo, tags = jobs()
+    results = run(todo, label="crawl report", scheduler=args.scheduler)
+    by: dict[str, list[Run]] = {}
+    for tag, r in zip(tags, results, strict=True):
+        by.setdefault(tag, []).append(r)
+    infant = infant_stats([r for k in by if k.startswith("speed_") for r in by[k]])
+    rows = targets(by, infant)
+    report = {"targets": [{"target": t, "measured": m, "met": ok} for t, m, ok in rows],
+              "infant": infant, "runs": by}  # fmt: skip
+    OUT.mkdir(parents=True, exist_ok=True)
+    text = json.dumps(report, indent=1, default=str, allow_nan=False)
+    (OUT / "crawl.json").write_text(text + "\n")
+    (OUT / "crawl.md").write_text(markdown(by, rows))
+    print((OUT / "crawl.md").read_text().split("## Every run")[0])
 
 
 if __name__ == "__main__":

@@ -1,0 +1,24 @@
+"""Which start seeds tuned the controller and which are held out, declared once.
+
+A seed sets the simulated start (the joint noise of the start posture,
+``SimRobot(seed=...)``).  Every default of the crawl and every posture was chosen by looking at
+runs on :data:`TUNING_SEEDS`; results are reported, and behaviour is tested, on
+:data:`HOLDOUT_SEEDS`, which no choice looked at.
+"""
+
+from __future__ import annotations
+
+TUNING_SEEDS: tuple[int, ...] = tuple(range(20))
+"""Seeds 0-19: used while choosing gains, postures and rules (searches, scans, comparisons)."""
+
+HOLDOUT_SEEDS: tuple[int, ...] = tuple(range(20, 60))
+"""Seeds 20-59: never used to choose anything; reports and tests use these."""
+
+
+def holdout(n: int, first: int = 0) -> tuple[int, ...]:
+    """``n`` held-out seeds, starting at the ``first``-th one (ValueError past the list)."""
+    if n < 0 or first < 0 or first + n > len(HOLDOUT_SEEDS):
+        raise ValueError(
+            f"n: expected first + n <= {len(HOLDOUT_SEEDS)} held-out seeds, got {first} + {n}"
+        )
+    return HOLDOUT_SEEDS[first : first + n]
