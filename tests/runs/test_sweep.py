@@ -32,5 +32,5 @@ def test_a_crawl_job_reports_its_settings_and_the_crawl() -> None:
 
 def test_no_jobs_and_bad_worker_counts() -> None:
     assert run_many([], _square_after) == []
-    with pytest.raises(ValueError, match="^workers:"):
+    with pytest.raises(ValueError, match=r"^workers:"):
         run_many([(1, 0.0)], _square_after, workers=0)
