@@ -12,10 +12,11 @@ change (deg, positive = left) and speed of each run.
 from __future__ import annotations
 
 from dataclasses import replace
-from multiprocessing import get_context
 from typing import Any
 
 import numpy as np
+
+from icub_cpg.runs.sweep import run_many
 
 MIRRORED_SIGN = ("torso_roll", "torso_yaw", "neck_roll", "neck_yaw")
 SWAP = {"left_arm": "right_arm", "right_arm": "left_arm", "left_leg": "right_leg",
@@ -92,10 +93,9 @@ def _run(job: tuple[int, bool]) -> tuple[int, bool, float, float]:
 
 def main() -> None:
     jobs = [(s, m) for m in (False, True) for s in range(4)]
-    with get_context("spawn").Pool(2) as pool:
-        for seed, mirrored, head, speed in pool.map(_run, jobs):
-            label = "mirrored controller" if mirrored else "as usual"
-            print(f"{label:20s} seed {seed}: heading {head:+6.1f} deg, speed {speed:.3f} m/s")
+    for seed, mirrored, head, speed in run_many(jobs, _run, label="mirror drift"):
+        label = "mirrored controller" if mirrored else "as usual"
+        print(f"{label:20s} seed {seed}: heading {head:+6.1f} deg, speed {speed:.3f} m/s")
 
 
 if __name__ == "__main__":

@@ -1,8 +1,9 @@
 """Many simulated runs at once, on Dask: a local cluster on 127.0.0.1, or an existing one.
 
-A job is any picklable value and a run a module-level (or cloudpickle-able) function of it
-returning a dict; :func:`run_many` returns the results in job order, with a progress bar on
-stderr.  The crawl job most sweeps use is :class:`CrawlJob` (:func:`crawl_job`).
+A job is any picklable value and a run a function of it (cloudpickle carries functions
+defined in a script's ``__main__`` too); :func:`run_many` returns the results in job order,
+with a progress bar on stderr.  The crawl job most sweeps use is :class:`CrawlJob`
+(:func:`crawl_job`).
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ from dataclasses import dataclass, field
 from typing import Any, TypeVar
 
 J = TypeVar("J")
+R = TypeVar("R")
 
 
 @dataclass(frozen=True)
@@ -45,11 +47,11 @@ def crawl_job(job: CrawlJob) -> dict[str, Any]:
 
 def run_many(
     jobs: Sequence[J],
-    fn: Callable[[J], dict[str, Any]] = crawl_job,  # type: ignore[assignment]
+    fn: Callable[[J], R] = crawl_job,  # type: ignore[assignment]
     workers: int = 2,
     label: str = "runs",
     scheduler: str | None = None,
-) -> list[dict[str, Any]]:
+) -> list[R]:
     """``fn(job)`` for every job, on Dask; results in job order.
 
     ``scheduler``: the address of a running Dask scheduler (``tcp://HOST:PORT``); None starts
@@ -70,12 +72,12 @@ def run_many(
     try:
         futures = client.map(fn, list(jobs), pure=False)
         index = {f.key: i for i, f in enumerate(futures)}
-        out: list[dict[str, Any] | None] = [None] * len(futures)
+        out: list[Any] = [None] * len(futures)
         with tqdm(total=len(futures), desc=label, file=sys.stderr) as bar:
             for fut in as_completed(futures):
                 out[index[fut.key]] = fut.result()
                 bar.update(1)
-        return [r for r in out if r is not None]
+        return out
     finally:
         client.close()
         if cluster is not None:
