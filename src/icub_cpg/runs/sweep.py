@@ -66,7 +66,7 @@ def run_many(
     cluster = None
     if scheduler is None:
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                               host="127.0.0.1", dashboard_address=None,
+                               host="127.0.0.1", dashboard_address="127.0.0.1:0",
                                silence_logs=logging.ERROR)  # fmt: skip
     client = Client(cluster if cluster is not None else scheduler)
     try:
