@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from icub_cpg.robot.protocol import Reading
+from icub_cpg.robot.protocol import GroundContact, Hearing, Hit, Instruments, Reading, find
 from icub_cpg.robot.safety import SafeRobot
 
 N = 5
@@ -125,3 +125,32 @@ def test_the_compiled_filter_equals_the_numpy_formula() -> None:
         assert np.array_equal(body.received[-1][1], want)
         assert safe.report.clamped - before[0] == int((c != t).any())
         assert safe.report.rate_limited - before[1] == int((want != c).any())
+
+
+class HearingRobot(RecordingRobot):
+    """A stand-in body that hears one snare hit per advance (for this test only)."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self._hits: list[Hit] = []
+
+    def advance(self, dt: float) -> None:
+        super().advance(dt)
+        self._hits.append(Hit("snare", self.t, "right_arm"))
+
+    def heard(self) -> list[Hit]:
+        hits, self._hits = self._hits, []
+        return hits
+
+
+def test_optional_capabilities_are_found_through_the_wrapper() -> None:
+    """``find`` reaches the wrapped body's hearing; a capability it lacks is None."""
+    body = HearingRobot()
+    safe = SafeRobot(body)
+    ears = find(safe, Hearing)
+    assert ears is body
+    assert find(safe, Instruments) is None and find(safe, GroundContact) is None
+    safe.advance(0.01)
+    safe.advance(0.01)
+    assert [round(h.time, 3) for h in ears.heard()] == [0.01, 0.02]
+    assert ears.heard() == []  # each hit is heard once

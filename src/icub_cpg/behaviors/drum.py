@@ -22,9 +22,10 @@ sends that part's parameters for the beat (goal of the drum, amplitude on, or of
 phase lag), as the 2010 manager did once per beat.  Drum positions come from the head's eyes:
 ArUco markers triangulated from both eye cameras (``perception.markers``) every
 ``vision_period`` s; a drum whose estimate moved re-plans its strokes.  Pedals are out of view:
-their nominal kit positions are used.  A hit heard on a drum (``Reading.extra["hits"]``) goes to
-the part scheduled on it; with ``feedback`` that limb freezes (Eqs 1-2,
-``MotorPrimitives.freeze``) and resumes by itself in phase with the clock.
+their nominal kit positions are used.  A hit heard on a drum (the robot's
+:class:`~icub_cpg.robot.protocol.Hearing`) goes to the part scheduled on it; with
+``feedback`` that limb freezes (Eqs 1-2, ``MotorPrimitives.freeze``) and resumes by
+itself in phase with the clock.
 
 A score change (``set_score``, or a watched score file) takes effect at the next bar: the
 clock-phase boundary after the request; beats of that bar already sent are sent again.  All
@@ -46,7 +47,7 @@ from icub_cpg.behaviors.score import NOD, PARTS, REST, Score, ScoreError, load_s
 from icub_cpg.cpg import MotorPrimitives
 from icub_cpg.robot.icub import DRUM_DOFS, LIMB_DOFS
 from icub_cpg.robot.icub import PARTS as BODY_PARTS
-from icub_cpg.robot.protocol import DrumInfo, Reading, Robot, capability
+from icub_cpg.robot.protocol import DrumInfo, Eyes, Hearing, Instruments, Reading, Robot, find
 
 LIMBS = ("left_arm", "right_arm", "left_leg", "right_leg")
 PART_DOFS: dict[str, tuple[str, ...]] = {**LIMB_DOFS, "head": BODY_PARTS["head"]}
@@ -190,8 +191,12 @@ class DrumBehavior:
         self.lo, self.hi = lo[self.idx], hi[self.idx]
         self.q_start = np.clip(np.asarray(reading.q, float), lo, hi)
         self.hold = self.q_start.copy()
-        kit_fn = capability(robot, "drum_kit")
-        self.kit: dict[str, DrumInfo] = {d.name: d for d in (kit_fn() if kit_fn else ())}
+        instruments = find(robot, Instruments)
+        kit = instruments.drum_kit() if instruments is not None else ()
+        self.kit: dict[str, DrumInfo] = {d.name: d for d in kit}
+        self.ears = find(robot, Hearing)
+        if self.ears is not None:
+            self.ears.heard()  # hits before the start are not this run's
         self.est: dict[str, np.ndarray] = {n: d.pos.copy() for n, d in self.kit.items()}
         self.seen: set[str] = set()
         self.strokes: dict[tuple[str, str], Stroke] = {}
@@ -245,12 +250,11 @@ class DrumBehavior:
         drums = [d.pos for d in self.kit.values() if d.kind == "drum" and d.name in played]
         drums = drums or [d.pos for d in self.kit.values() if d.kind == "drum"]
         self.gaze = self.q_start[self.idx][head].copy()
-        self.eyes = capability(self.robot, "image")
-        info = capability(self.robot, "camera_info")
+        self.eyes = find(self.robot, Eyes)
         self.cams = None
-        if info is not None:
+        if self.eyes is not None:
             try:
-                self.cams = (info("left_eye"), info("right_eye"))
+                self.cams = (self.eyes.camera_info("left_eye"), self.eyes.camera_info("right_eye"))
             except ValueError:
                 self.cams = None
         if not drums or self.cams is None or not hasattr(self.kin, "pose"):
@@ -481,7 +485,7 @@ class DrumBehavior:
 
     # ------------------------------------------------------------------ feedback
     def _hits(self, reading: Reading) -> None:
-        hits = reading.extra.get("hits", ()) if reading.extra else ()
+        hits = self.ears.heard() if self.ears is not None else ()
         for h in hits:
             drum, t, who = h[0], float(h[1]), (h[2] if len(h) > 2 else None)
             c_hit = self.c - (self.t - t) * self._tempo_now
@@ -528,7 +532,7 @@ class DrumBehavior:
         from icub_cpg.perception.markers import camera_pose, locate_stereo
 
         q = np.asarray(reading.q, float)
-        imgs = (self.eyes("left_eye"), self.eyes("right_eye"))
+        imgs = (self.eyes.image("left_eye"), self.eyes.image("right_eye"))
         hp, hR = self.kin.pose(q, self.cams[0].frame)
         poses = (camera_pose(hp, hR, self.cams[0]), camera_pose(hp, hR, self.cams[1]))
         seen = locate_stereo(*self.locators, imgs, poses)

@@ -11,8 +11,8 @@ as ``SafeRobot``, on the wrapped ``robot.robot``:
   (pinhole intrinsics and where the camera sits on the body).
 * :class:`Instruments`: ``drum_kit()`` -> the :class:`DrumInfo` of each drum and pedal (what the
   user tells the robot about the kit: names, nominal positions, marker ids and sizes).
-* Hits: a backend with drums puts ``extra["hits"]`` in every :class:`Reading`: a list of
-  :class:`Hit` (drum, time, part) heard since the previous read, in time order.
+* :class:`Hearing`: ``heard()`` -> the :class:`Hit` (drum, time, part) of every drum and pedal
+  heard since the previous call, in time order.
 * :class:`GroundContact`: ``ground_points``, where each hand and knee meets the ground on all
   fours (the crawler's incline estimate needs it; without it the crawler steers as on level
   ground).
@@ -44,7 +44,6 @@ class Reading:
     touch: Mapping[str, float]
     base_pos: np.ndarray | None = None
     base_quat: np.ndarray | None = None
-    extra: Mapping[str, object] = field(default_factory=dict)
 
 
 @runtime_checkable
@@ -151,6 +150,15 @@ class Instruments(Protocol):
 
 
 @runtime_checkable
+class Hearing(Protocol):
+    """Optional: the drums and pedals the body hears being hit."""
+
+    def heard(self) -> list[Hit]:
+        """The hits since the previous call (all of them on the first), in time order."""
+        ...
+
+
+@runtime_checkable
 class GroundContact(Protocol):
     """Optional: where each hand and knee meets the ground on all fours."""
 
@@ -170,18 +178,6 @@ def find(robot: object, kind: type[C]) -> C | None:
     while robot is not None and seen < 8:
         if isinstance(robot, kind):
             return robot
-        robot = getattr(robot, "robot", None)
-        seen += 1
-    return None
-
-
-def capability(robot: object, name: str) -> object | None:
-    """``robot``'s method ``name``, looked for through wrappers (``robot.robot``); else None."""
-    seen = 0
-    while robot is not None and seen < 8:
-        fn = getattr(robot, name, None)
-        if callable(fn):
-            return fn
         robot = getattr(robot, "robot", None)
         seen += 1
     return None

@@ -219,14 +219,13 @@ class SimRobot:
             touch=touch,
             base_pos=pos,
             base_quat=quat,
-            extra=self._read_extra(),
         )
 
-    def _read_extra(self) -> dict[str, object]:
-        if self.hit_detector is None:
-            return {}
+    def heard(self) -> list[Hit]:
+        """The drum and pedal hits since the previous call, in time order (none off the
+        DrumStand); :class:`~icub_cpg.robot.protocol.Hearing`."""
         hits, self._hits = self._hits, []
-        return {"hits": hits}
+        return hits
 
     def command(self, targets: np.ndarray) -> None:
         t = np.asarray(targets, dtype=float)
