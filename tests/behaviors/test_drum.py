@@ -9,7 +9,8 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from icub_cpg.behaviors.drum import DrumBehavior, evaluate
+from icub_cpg.analysis.drumming import evaluate
+from icub_cpg.behaviors.drum import DrumBehavior
 from icub_cpg.behaviors.loop import run
 from icub_cpg.behaviors.score import load_score, parse_score
 from icub_cpg.robot.safety import SafeRobot
@@ -95,22 +96,6 @@ def test_score_change_heard_from_next_bar_without_jump() -> None:
     res = evaluate(b.scheduled, robot.hit_log, 9.0)
     assert res["hit_rate"] >= 0.95
     assert b.max_step < 0.05  # rad per 10 ms tick, over the whole run including the change
-
-
-def test_evaluation_counts_hits_and_edges_consistently() -> None:
-    from icub_cpg.behaviors.drum import Scheduled
-
-    beats = [
-        Scheduled("right_arm", "snare", c, 1.5, time=t) for c, t in ((0, 1.0), (1, 2.0), (2, 3.0))
-    ]
-    heard = [("snare", 1.004), ("snare", 2.03), ("tom", 2.5), ("snare", 2.995)]
-    res = evaluate(beats, heard, end=3.0)
-    assert res["scheduled"] == 2  # the beat at the very end is not owed
-    assert res["missed"] == 0
-    assert res["extra"] == 1  # the tom; the hit for the end beat is not extra
-    assert res["timing_error_ms"]["max"] == pytest.approx(30.0)
-    res = evaluate(beats, [("snare", 1.004)], end=3.0)
-    assert res["missed"] == 1 and res["hit_rate"] == pytest.approx(0.5)
 
 
 # ---------------------------------------------------------------------- issue-5 gaps

@@ -3,15 +3,33 @@ parameters, and the same arm with contact feedback (hits as vertical lines, froz
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-from typing import Any
+from collections.abc import Mapping, Sequence
+from typing import Any, Protocol
 
 import numpy as np
+from matplotlib.figure import Figure
+
+SETTLED = 2.5
+"""Seconds after the start from which the window is shown: past the 2 s lead-in."""
 
 
-def fig5(behavior: Any, hits: Sequence[Any], part: str = "right_arm", span: float = 4.0) -> Any:
+class DrumRun(Protocol):
+    """What the figure reads of a drumming run (``behaviors.drum.DrumBehavior``)."""
+
+    log: Any  # a DrumLog: per-tick lists t, target, q, mu, goal, omega, frozen
+    dofs: tuple[str, ...]
+    t0: float
+
+    @property
+    def part_idx(self) -> Mapping[str, np.ndarray]: ...
+
+
+def fig5(
+    behavior: DrumRun, hits: Sequence[tuple[Any, ...]], part: str = "right_arm", span: float = 4.0
+) -> Figure:
     """Figure: (a) desired (plain) vs actual (dotted) joint angles of ``part`` and, below, the
-    amplitude (sqrt of mu when on), frequency and goals sent; (b) a window with its hits."""
+    amplitude (sqrt of mu when on), frequency and goals sent; (b) a window of ``span`` s with
+    the hits (drum, time s[, part]) of ``part``."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -24,7 +42,7 @@ def fig5(behavior: Any, hits: Sequence[Any], part: str = "right_arm", span: floa
     tgt, q = np.asarray(lg.target)[:, ii], np.asarray(lg.q)[:, ii]
     mu, goal = np.asarray(lg.mu)[:, ii], np.asarray(lg.goal)[:, ii]
     om = np.asarray(lg.omega)
-    t0 = min(t[-1] - span, behavior.t0 + 2.5)
+    t0 = min(t[-1] - span, behavior.t0 + SETTLED)
     w = (t >= t0) & (t <= t0 + span)
     fig, ax = plt.subplots(3, 1, figsize=(9, 9), sharex=False)
     for k, n in enumerate(names):

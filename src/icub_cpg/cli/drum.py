@@ -24,7 +24,8 @@ MOVE_TIME = 3.0
 
 
 def cmd_drum(args: argparse.Namespace) -> dict[str, Any]:
-    from icub_cpg.behaviors.drum import DrumBehavior, evaluate
+    from icub_cpg.analysis.drumming import evaluate
+    from icub_cpg.behaviors.drum import DrumBehavior
     from icub_cpg.behaviors.loop import CONTROL_DT, run
     from icub_cpg.behaviors.score import load_score
     from icub_cpg.cli.sim_commands import output_path, start_video, video_path
