@@ -44,12 +44,15 @@ __all__ = [
 PARTS: tuple[str, ...] = ("left_arm", "right_arm", "left_leg", "right_leg", "head")
 """Score parts (limb order of the seed's Table 1, then the head)."""
 REST = "rest"
+"""The beat on which a part plays nothing."""
 NOD = "nod"
+"""The head's only beat besides ``rest``: a nod of the neck."""
 MAX_BEATS = 16
+"""Most beats per part in a bar."""
 TEMPO_MIN = 0.5
 TEMPO_MAX = 2.5
-"""Tempo range (beats/s): strokes are one oscillator cycle per beat; above 2.5 Hz the arms'
-position servos no longer follow the stroke (measured: see docs/drumming.md)."""
+"""Tempo range (beats/s): a stroke is one oscillator cycle per beat, and the arms' position
+servos follow strokes up to 2.5 per second (docs/drumming.md)."""
 REFERENCE_PART = "right_leg"
 """The leg that plays the bass drum: phases are relative to it."""
 

@@ -261,20 +261,22 @@ class SimRobot:
         self.hit_detector = HitDetector(m, threshold=self.HIT_THRESHOLD)
         self._last_hit = dict.fromkeys(self.hit_detector.names, -np.inf)
         self._shell = {m.geom(f"{n}_shell").id: n for n in self.hit_detector.names}
-        part_of = {"l": "left", "r": "right"}
-        self._geom_part: dict[int, str] = {}
+        # body-name parts of an arm and a leg (after the l_ / r_ side): a geom of one of these
+        # bodies belongs to that limb, and a hit it makes is the limb's
+        limb_bodies = {
+            "arm": ("shoulder", "upper_arm", "elbow", "forearm", "wrist", "hand"),
+            "leg": ("hip", "upper_leg", "lower_leg", "ankle", "foot"),
+        }
+        self._geom_part: dict[int, str] = {}  # geom -> the limb whose body carries it
         for g in range(m.ngeom):
             body = m.body(m.geom_bodyid[g]).name
+            if body[:2] not in ("l_", "r_"):
+                continue
+            side = "left" if body[0] == "l" else "right"
             for limb in LIMBS:
-                root = {"left_arm": "l_", "right_arm": "r_", "left_leg": "l_", "right_leg": "r_"}
-                kind = "arm" if limb.endswith("arm") else "leg"
-                arm_bodies = ("shoulder", "upper_arm", "elbow", "forearm", "wrist", "hand")
-                leg_bodies = ("hip", "upper_leg", "lower_leg", "ankle", "foot")
-                names = arm_bodies if kind == "arm" else leg_bodies
-                side = part_of[body[0]] if body[:2] in ("l_", "r_") else ""
-                if body.startswith(root[limb]) and limb.startswith(side) and side:
-                    if any(b in body for b in names):
-                        self._geom_part[g] = limb
+                kind = limb.split("_")[1]
+                if limb.startswith(side) and any(b in body for b in limb_bodies[kind]):
+                    self._geom_part[g] = limb
         self._hooks.append(self._detect_hits)
 
     def _detect_hits(self, d: mujoco.MjData) -> None:
