@@ -95,14 +95,14 @@ class _Playing:
     drive: Drive
     gaze: np.ndarray
     ears: Hearing | None
+    tempo: float  # beats/s now
+    next_vision: float  # time (s) of the next look
+    next_watch: float  # time (s) of the next check of the score file
+    last_target: np.ndarray  # the drumming DoFs' previous targets (rad)
     clock: BeatClock = field(default_factory=BeatClock)
     reflex: HitReflex = field(default_factory=HitReflex)
     starts: list[PendingStart] = field(default_factory=list)
     prev_beat: dict[str, str] = field(default_factory=lambda: dict.fromkeys(LIMBS, REST))
-    tempo: float = 1.0
-    next_vision: float = 0.0
-    next_watch: float = 0.0
-    last_target: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
 
 class DrumBehavior:
