@@ -1,0 +1,99 @@
+"""Stroke planning: a stroke passes through the head at the stick's spot; timing is learned."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from icub_cpg.behaviors.drum_plan import (
+    ARM_DEPTH,
+    ARM_TOP,
+    ELBOW_OUT_JOINT,
+    FRAMES,
+    IK_TOLERANCE,
+    LAG_RANGE,
+    PEDAL_DEPTH,
+    PEDAL_TOP,
+    SERVO_LAG,
+    SPOT,
+    ContactTiming,
+    DrumJoints,
+    StrokePlanner,
+)
+from icub_cpg.robot.icub import DRUM_DOFS
+from icub_cpg.sim.robot import SimRobot
+from icub_cpg.sim.worlds import DrumStand
+
+
+@pytest.fixture(scope="module")
+def planner() -> StrokePlanner:
+    robot = SimRobot(DrumStand(), seed=0)
+    joints = DrumJoints.of(robot, DRUM_DOFS, robot.read().q)
+    return StrokePlanner(robot.kinematics, joints, {d.name: d for d in robot.drum_kit()})
+
+
+def _tip(planner: StrokePlanner, part: str, q_part: np.ndarray) -> np.ndarray:
+    jn = planner.joints
+    q = jn.q_start.copy()
+    q[jn.idx[jn.part_idx[part]]] = q_part
+    return planner.kin.point(q, FRAMES[part])
+
+
+@pytest.mark.parametrize(
+    ("part", "drum"), [("right_arm", "snare"), ("left_arm", "tom"), ("right_leg", "bass")]
+)
+def test_stroke_goes_from_above_the_head_to_below_it(planner, part: str, drum: str) -> None:
+    info = planner.kit[drum]
+    s = planner.stroke(part, drum, info.pos)
+    pedal = info.kind == "pedal"
+    top, depth = (PEDAL_TOP, PEDAL_DEPTH) if pedal else (ARM_TOP, ARM_DEPTH)
+    spot = info.pos.copy()
+    if not pedal:  # off the centre towards the stick's own side
+        side = np.sign(planner.kin.point(planner.joints.q_start, FRAMES[part])[1])
+        spot[1] += side * SPOT * info.radius
+    up = np.array([0.0, 0.0, top])
+    assert np.linalg.norm(_tip(planner, part, s.top) - (spot + up)) < IK_TOLERANCE
+    down = np.array([0.0, 0.0, depth])
+    assert np.linalg.norm(_tip(planner, part, s.goal + s.delta) - (spot - down)) < IK_TOLERANCE
+    assert s.error < IK_TOLERANCE
+    assert 0.0 < s.contact < 0.5  # the tip meets the head before the lowest point
+    assert np.array_equal(s.target, info.pos)
+
+
+def test_stroke_is_replanned_only_when_the_drum_moved(planner) -> None:
+    pos = planner.kit["snare"].pos
+    s = planner.stroke("right_arm", "snare", pos)
+    assert planner.stroke("right_arm", "snare", pos + np.array([0.001, 0.0, 0.0])) is s
+    new = pos + np.array([0.0, 0.01, 0.0])
+    moved = planner.stroke("right_arm", "snare", new)
+    assert moved is not s and np.allclose(moved.target, new)
+    assert not np.allclose(moved.goal, s.goal)
+
+
+def test_elbow_out_joint_is_the_shoulder_roll() -> None:
+    assert ELBOW_OUT_JOINT == {"left_arm": "l_shoulder_roll", "right_arm": "r_shoulder_roll"}
+
+
+def test_contact_timing_learns_each_kind_of_stroke() -> None:
+    key = ("right_arm", "rest", "snare")
+    timing = ContactTiming(gain=0.3)
+    assert timing.lag("right_arm", key) == SERVO_LAG  # not heard yet: the limb's lag
+    timing.observe("right_arm", key, 0.02)  # 20 ms late: the first hit sets the lag (gain 1)
+    assert timing.lag("right_arm", key) == pytest.approx(SERVO_LAG - 0.02)
+    assert timing.limb["right_arm"] == pytest.approx(SERVO_LAG - 0.3 * 0.02)
+    timing.observe("right_arm", key, -0.01)  # the second by half (1/n > gain)
+    assert timing.lag("right_arm", key) == pytest.approx(SERVO_LAG - 0.02 + 0.5 * 0.01)
+    before = (dict(timing.stroke), dict(timing.limb))
+    timing.observe("right_arm", key, 0.5)  # far outside the window: not this beat's hit
+    timing.observe(None, key, 0.01)  # nobody's
+    assert (timing.stroke, timing.limb) == before
+    assert timing.lag("left_arm", ("left_arm", "rest", "tom")) == SERVO_LAG
+    for _ in range(50):
+        timing.learn("right_arm", key, -0.07)
+    assert timing.lag("right_arm", key) == LAG_RANGE[1] == timing.limb["right_arm"]
+
+
+def test_no_learning_with_gain_zero() -> None:
+    timing = ContactTiming(gain=0.0)
+    timing.observe("left_leg", ("left_leg", "rest", "hihat"), 0.05)
+    assert timing.stroke == {} and timing.limb["left_leg"] == SERVO_LAG
