@@ -62,10 +62,11 @@ A_REST = 50.0
 CLOCK_K = 6.0
 """One-way clock coupling (1/s): phase locking at rate ~K/2."""
 CLOCK_A = 20.0
-"""Convergence rate (1/s) of the clock's unit Hopf oscillator onto its circle."""
+"""Hopf rate ``a`` (1/s) of the clock's unit oscillator: its radius returns to 1 at ~2a."""
 DISCRETE = {"b": 40.0, "p": 1.0, "d": 20.0}
 """Discrete primitive (Eqs 3-5): the 2010 drumming code's go rate ``d`` 20 and go max ``p`` 1,
-and ``b`` 40 (1/s), twice that code's, so that a goal change is reached within a beat."""
+and ``b`` 40 (1/s), twice that code's, so that a 0.3 rad goal change is followed within 0.3 s
+(see docs/drumming.md, History)."""
 SEND_LEAD = 0.6
 """The manager sends a beat's parameters this many beats before it sounds."""
 LEAD_IN = 2.0
