@@ -12,6 +12,7 @@ mujoco = pytest.importorskip("mujoco")
 pytest.importorskip("icub_models")
 pytest.importorskip("cv2")
 
+from icub_cpg.sim.ik import reach_ik  # noqa: E402
 from icub_cpg.sim.model import TouchReader  # noqa: E402
 from icub_cpg.sim.worlds import (  # noqa: E402
     DEFAULT_DRUMS,
@@ -27,7 +28,6 @@ from icub_cpg.sim.worlds import (  # noqa: E402
     floor_normal,
     initial_state,
     move_drum,
-    reach_ik,
 )
 
 

@@ -16,18 +16,27 @@ iterations.  Cost: ~0.3-1 ms per iteration for a 4-DoF limb on the dev VM; a war
 previous solution for a target that moved by millimetres) converges in 2-5 iterations.
 Positions are in the world frame here; :class:`~icub_cpg.sim.robot.SimKinematics` converts from
 the robot's root frame.
+
+The drum stand's stick tips (``sim.drumstand``) also have a plain solver, :func:`reach_ik`:
+the best of uniform samples of the 7 arm joints within their limits (:func:`reach_samples`,
+tips by ``mj_kinematics``; 20000 samples span x -0.65..0.71, z 0.09..1.45 m in the world,
+y -0.44..0.80 for the left stick, mirrored for the right), refined by damped least squares
+with joint clipping; every other joint stays in ``DRUM_POSTURE``.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 import mink
 import mujoco
 import numpy as np
 
-__all__ = ["IKResult", "PointIK", "frame_of"]
+from icub_cpg.sim.drumstand import DRUM_POSTURE
+from icub_cpg.sim.util import set_joints
+
+__all__ = ["ARM_JOINTS", "IKResult", "PointIK", "frame_of", "reach_ik", "reach_samples"]
 
 
 @dataclass(frozen=True)
@@ -142,3 +151,82 @@ class PointIK:
             err = float(np.linalg.norm(self.point(frame) - target))
             it += 1
         return IKResult(qpos=self.configuration.q.copy(), error=err, iterations=it)
+
+
+# ----------------------------------------------------------------------------- stick tips
+ARM_JOINTS = ("shoulder_pitch", "shoulder_roll", "shoulder_yaw", "elbow",
+              "wrist_prosup", "wrist_pitch", "wrist_yaw")  # fmt: skip
+REACH_TOL = 1e-4  # reach_ik stops this close to the target [m]
+DLS_DAMPING = 1e-4  # damping of the least-squares step [m^2]: bounded steps near singularities
+
+
+def reach_samples(
+    model: mujoco.MjModel,
+    side: str,
+    n: int = 4000,
+    seed: int = 0,
+    joints: Iterable[str] = ARM_JOINTS,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Sample arm joint angles uniformly within limits; returns (angles (n, k), tips (n, 3)).
+
+    ``side``: ``left`` or ``right`` stick of a DrumStand model; other joints stay in
+    ``DRUM_POSTURE``; tips in the world frame [m].
+    """
+    if side not in ("left", "right"):
+        raise ValueError(f"side must be 'left' or 'right', got {side!r}")
+    rng = np.random.default_rng(seed)
+    names = [f"{side[0]}_{j}" for j in joints]
+    jid = [model.joint(j).id for j in names]
+    lim = model.jnt_range[jid]
+    q = rng.uniform(lim[:, 0], lim[:, 1], size=(n, len(jid)))
+    data = mujoco.MjData(model)
+    set_joints(model, data, DRUM_POSTURE)
+    adr = model.jnt_qposadr[jid]
+    site = model.site(f"stick_tip_{side}").id
+    tips = np.empty((n, 3))
+    for i in range(n):
+        data.qpos[adr] = q[i]
+        mujoco.mj_kinematics(model, data)
+        tips[i] = data.site_xpos[site]
+    return q, tips
+
+
+def reach_ik(
+    model: mujoco.MjModel,
+    side: str,
+    target: Sequence[float] | np.ndarray,
+    iters: int = 200,
+    n_seed: int = 2000,
+    seed: int = 0,
+) -> tuple[dict[str, float], float]:
+    """Arm joint angles (within limits) putting the ``side`` stick tip at ``target`` (world, m).
+
+    Best of ``n_seed`` uniform samples refined by at most ``iters`` damped least-squares steps
+    with joint clipping.  Returns ({joint: angle [rad]}, remaining distance [m]).
+    """
+    target = np.asarray(target, dtype=float)
+    q, tips = reach_samples(model, side, n=n_seed, seed=seed)
+    names = [f"{side[0]}_{j}" for j in ARM_JOINTS]
+    jid = [model.joint(j).id for j in names]
+    lim = model.jnt_range[jid]
+    adr, dof = model.jnt_qposadr[jid], model.jnt_dofadr[jid]
+    site = model.site(f"stick_tip_{side}").id
+    data = mujoco.MjData(model)
+    set_joints(model, data, DRUM_POSTURE)
+    x = q[int(np.argmin(np.linalg.norm(tips - target, axis=1)))].copy()
+    jac = np.zeros((3, model.nv))
+    for _ in range(iters):
+        data.qpos[adr] = x
+        mujoco.mj_kinematics(model, data)
+        mujoco.mj_comPos(model, data)
+        err = target - data.site_xpos[site]
+        if np.linalg.norm(err) < REACH_TOL:
+            break
+        mujoco.mj_jacSite(model, data, jac, None, site)
+        j = jac[:, dof]
+        step = j.T @ np.linalg.solve(j @ j.T + DLS_DAMPING * np.eye(3), err)
+        x = np.clip(x + step, lim[:, 0], lim[:, 1])
+    data.qpos[adr] = x
+    mujoco.mj_kinematics(model, data)
+    dist = float(np.linalg.norm(target - data.site_xpos[site]))
+    return dict(zip(names, x.tolist(), strict=True)), dist

@@ -16,6 +16,8 @@ import numpy as np
 
 from icub_cpg.robot.icub import JOINT_NAMES, LIMBS, urdf_joint_limits
 from icub_cpg.robot.protocol import CameraInfo, DrumInfo, Hit, Reading
+from icub_cpg.sim.drums import PEDAL_SIZE, marker_offset, marker_size, move_drum
+from icub_cpg.sim.floor import floor_normal
 from icub_cpg.sim.model import GROUND_POINTS, ModelInfo, TouchReader, pad_mode
 from icub_cpg.sim.worlds import DrumStand, Flat, World, build_world, initial_state
 
@@ -161,8 +163,6 @@ class SimRobot:
         self._torso_ids = {self.model.body(b).id for b in TORSO_BODIES}
         self._head_ids = {self.model.body(b).id for b in HEAD_BODIES}
         self._watch_default = self._watched(())
-        from icub_cpg.sim.worlds import floor_normal
-
         self._normal = floor_normal(self.model)
         self._root = self.model.body("root_link").id
         # views made once: each MjData/MjModel attribute access builds a new array object,
@@ -302,15 +302,13 @@ class SimRobot:
 
     def drum_kit(self) -> tuple[DrumInfo, ...]:
         """The drums and pedals of the DrumStand, nominal positions in the root frame."""
-        from icub_cpg.sim.worlds import marker_offset, marker_size
-
         if not isinstance(self.world, DrumStand):
             return ()
         q = self.data.qpos[self.info.qpos_adr]
         out = []
         for dr in self.world.drums:
             pos = self._kin.point(q, dr.name)  # mocap body: its start position
-            radius = dr.radius if dr.kind == "drum" else 0.05
+            radius = dr.radius if dr.kind == "drum" else PEDAL_SIZE[1] / 2
             root = self.model.body("root_link").id
             R = self.data.xmat[root].reshape(3, 3)
             off = R.T @ marker_offset(dr) if dr.kind == "drum" else np.zeros(3)
@@ -318,9 +316,7 @@ class SimRobot:
         return tuple(out)
 
     def move_drum(self, name: str, dx: float, dy: float, dz: float = 0.0) -> None:
-        """Slide drum/pedal ``name`` by (dx, dy, dz) m in the world (see ``worlds.move_drum``)."""
-        from icub_cpg.sim.worlds import move_drum
-
+        """Slide drum/pedal ``name`` by (dx, dy, dz) m in the world (see ``drums.move_drum``)."""
         move_drum(self.model, self.data, name, dx, dy, dz)
 
     def drum_position(self, name: str) -> np.ndarray:
