@@ -217,10 +217,11 @@ def test_warm_cache_is_fast():
 def _pad_tilt_deg(model) -> dict[str, float]:
     """Angle (deg) between each pad's outward normal and world down at the pads' reference
     posture."""
-    from icub_cpg.sim.model import ALL_FOURS_ROOT_QUAT, PAD_REFERENCE_POSTURE, _set_qpos
+    from icub_cpg.sim.pads import ALL_FOURS_ROOT_QUAT, PAD_REFERENCE_POSTURE
+    from icub_cpg.sim.util import set_qpos
 
     d = mujoco.MjData(model)
-    _set_qpos(model, d, PAD_REFERENCE_POSTURE, ALL_FOURS_ROOT_QUAT)
+    set_qpos(model, d, PAD_REFERENCE_POSTURE, ALL_FOURS_ROOT_QUAT)
     mujoco.mj_kinematics(model, d)
     out = {}
     for limb in LIMBS:
@@ -229,23 +230,30 @@ def _pad_tilt_deg(model) -> dict[str, float]:
     return out
 
 
-def test_facing_pads_face_the_floor_alike_on_both_sides(monkeypatch):
-    monkeypatch.setenv("ICUB_CPG_PADS", "facing")
-    tilt = _pad_tilt_deg(build_model("iCubGazeboV2_5", use_cache=False))
+def test_facing_pads_face_the_floor_alike_on_both_sides():
+    tilt = _pad_tilt_deg(build_model("iCubGazeboV2_5", pads="facing", use_cache=False))
     # the palm box's face nearest to facing down; the shin pads lie along the inclined shin
     assert tilt["left_arm"] < 10 and tilt["right_arm"] < 10
     assert tilt["left_leg"] < 40 and tilt["right_leg"] < 40
     assert abs(tilt["left_arm"] - tilt["right_arm"]) < 1.0
     assert abs(tilt["left_leg"] - tilt["right_leg"]) < 1.0
     # the legacy pads (the default) are the ones the crawl was tuned on: far from facing down
-    monkeypatch.setenv("ICUB_CPG_PADS", "legacy")
     legacy = _pad_tilt_deg(build_model("iCubGazeboV2_5", use_cache=False))
     assert min(legacy.values()) > 50
 
 
-def test_bad_pad_mode_names_the_variable(monkeypatch):
+def test_the_pad_build_is_part_of_the_cache_key():
     from icub_cpg.sim.model import model_key
 
-    monkeypatch.setenv("ICUB_CPG_PADS", "sideways")
-    with pytest.raises(ValueError, match=r"^ICUB_CPG_PADS:"):
-        model_key("iCubGazeboV2_5")
+    assert model_key("iCubGazeboV2_5") == model_key("iCubGazeboV2_5", "legacy")
+    assert model_key("iCubGazeboV2_5", "facing") != model_key("iCubGazeboV2_5", "legacy")
+
+
+@pytest.mark.parametrize("pads", ["sideways", "", None, "Facing"])
+def test_bad_pad_build_names_the_option(pads):
+    from icub_cpg.sim.model import model_key
+
+    with pytest.raises(ValueError, match=r"^pads:"):
+        model_key("iCubGazeboV2_5", pads)
+    with pytest.raises(ValueError, match=r"^pads:"):
+        build_model("iCubGazeboV2_5", pads=pads)

@@ -11,6 +11,7 @@ from icub_cpg.behaviors.posture import PostureHold
 from icub_cpg.robot.icub import JOINT_NAMES
 from icub_cpg.robot.protocol import Robot
 from icub_cpg.robot.safety import SafeRobot
+from icub_cpg.sim.pads import GROUND_POINTS
 from icub_cpg.sim.robot import POSTURE_BANDS, SimRobot
 
 HANDS_AND_KNEES = ["l_hand", "l_lower_leg", "r_hand", "r_lower_leg"]
@@ -119,6 +120,12 @@ def test_kinematics_reuses_a_posture_but_follows_every_change() -> None:
         kin.point(q, "no_such_frame")
 
 
+@pytest.mark.parametrize("pads", ["sideways", ""])
+def test_a_bad_pad_build_is_refused_naming_the_option(pads: str) -> None:
+    with pytest.raises(ValueError, match=r"^pads:"):
+        SimRobot(pads=pads)
+
+
 def test_bad_command_shape_is_refused() -> None:
     with pytest.raises(ValueError, match=r"^targets:"):
         SimRobot().command(np.zeros(5))
@@ -126,15 +133,13 @@ def test_bad_command_shape_is_refused() -> None:
 
 @pytest.mark.parametrize("pads", ["legacy", "facing"])
 @pytest.mark.parametrize("degrees", [0.0, 8.0])
-def test_the_ground_points_lie_on_the_floor_on_all_fours(
-    degrees: float, pads: str, monkeypatch: pytest.MonkeyPatch
-) -> None:
+def test_the_ground_points_lie_on_the_floor_on_all_fours(degrees: float, pads: str) -> None:
     # SimRobot.ground_points (the crawler's incline estimate uses them), for the pads the
     # model was built with, once the robot has settled on all fours
     from icub_cpg.sim.worlds import Slope, floor_normal
 
-    monkeypatch.setenv("ICUB_CPG_PADS", pads)
-    robot = SimRobot(world=Slope(degrees), seed=0)
+    robot = SimRobot(world=Slope(degrees), seed=0, pads=pads)
+    assert robot.ground_points == GROUND_POINTS[pads]
     reading = robot.read()
     m, d = robot.model, robot.data
     rot = d.xmat[m.body("root_link").id].reshape(3, 3)

@@ -31,7 +31,7 @@ import numpy as np
 
 from icub_cpg.sim.aruco import MARKER_INNER, marker_material
 from icub_cpg.sim.drums import HEAD_SENSOR, PAD_SENSOR, PEDAL_SIZE, marker_offset, marker_size
-from icub_cpg.sim.model import _PAD_BODY
+from icub_cpg.sim.pads import PAD_BODY
 from icub_cpg.sim.util import quat2mat, set_joints
 
 if TYPE_CHECKING:
@@ -122,14 +122,14 @@ def add_drumstand(spec: mujoco.MjSpec, world: DrumStand) -> None:
 def _add_sticks(spec: mujoco.MjSpec, world: DrumStand, m0: mujoco.MjModel, d0: mujoco.MjData):
     sdir = np.asarray(STICK_DIR_WORLD) / np.linalg.norm(STICK_DIR_WORLD)
     for side, limb in (("left", "left_arm"), ("right", "right_arm")):
-        hb = m0.body(_PAD_BODY[limb]).id
+        hb = m0.body(PAD_BODY[limb]).id
         rot = d0.xmat[hb].reshape(3, 3)
         grip = m0.geom_pos[m0.geom(f"pad_{limb}").id]  # palm centre, hand frame
         ldir = rot.T @ sdir
         palm_n = quat2mat(m0.geom_quat[m0.geom(f"pad_{limb}").id])[:, 2]  # outward palm normal
         start = grip - palm_n * STICK_GRIP - ldir * STICK_BACK
         end = start + ldir * world.stick_length
-        hand = spec.body(_PAD_BODY[limb])
+        hand = spec.body(PAD_BODY[limb])
         hand.add_geom(
             name=f"stick_{side}", type=mujoco.mjtGeom.mjGEOM_CAPSULE, fromto=[*start, *end],
             size=[STICK_RADIUS, 0, 0], mass=STICK_MASS, rgba=list(STICK_RGBA), group=2,

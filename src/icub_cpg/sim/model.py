@@ -13,7 +13,7 @@ Pipeline (``build_model``)
    floor, light, cameras, actuators, touch pads, collision primitives and contact exclusions.
 3. The compiled model is cached as MJB (fast load) plus the MJCF text (for inspection) in
    ``$ICUB_CPG_CACHE`` (default ``~/.cache/icub-cpg``), keyed by a hash of the URDF text, the
-   builder version and the MuJoCo version.
+   pad build, the builder's sources and version and the MuJoCo version.
 
 Physics choices and their sources
 ---------------------------------
@@ -49,29 +49,15 @@ above), noslip (stops creep too but costs ~40 %).
   at ``EFFORT_CAP`` = 40 N m.  Gains (assumed, chosen to be stiff but below saturation for
   small errors): legs/torso kp=200 N m/rad kv=5; shoulders/elbows kp=150 kv=3;
   wrists kp=20 kv=0.5; neck kp=30 kv=0.5.
-* Collision: the URDF collision meshes are replaced by one primitive per link fitted to the
-  link's mesh vertices (principal-axis bounding box; capsule when the box is elongated, box
-  otherwise).  The URDF foot-sole boxes are kept.  Meshes remain as visual geoms (group 1),
-  primitives are in group 3.  Reason: convex-hull mesh collision of the 39 link meshes is slow
-  and the hulls overlap heavily (119 self contacts at the zero posture).
-* Self-contacts: MuJoCo already filters parent/child bodies.  In addition, contacts are
-  excluded between bodies at most ``EXCLUDE_TREE_DISTANCE`` joints apart in the kinematic
-  tree (fixed links merged) and between any bodies that overlap at the zero posture.  Distant
-  limbs (e.g. hands vs thighs/shins, left vs right leg) still collide.  All links keep floor
-  contact.
-* Touch pads: a box collision geom on each palm (0.05 x 0.08 m, on ``l_hand``/``r_hand``)
-  and on the front of each shin below the knee (0.02 x 0.17 m, on ``l_lower_leg``/
-  ``r_lower_leg``), meant to lie on the faces that point down in ``PAD_REFERENCE_POSTURE``.
-  Known bug, kept because the crawl's gains were tuned with it: the pad frame is built
-  left-handed (across = normal x along), so the quaternion it becomes turns the pads 58-75
-  deg away from facing the floor, and on the shins' capsules the face is snapped to one of
-  two arbitrary radial axes, so the knee pads differ between the legs; this asymmetry is the
-  crawl's right drift (``experiments/symmetric_model.py``).  ``ICUB_CPG_PADS=facing``
-  builds them right (:func:`pad_mode`); the gait needs a new search on it (README).  The
-  model has no MuJoCo ``touch`` sensors: the Robot backend (``sim/robot.py``,
-  :class:`TouchReader`) reports as each limb's touch the ground reaction of the whole hand
-  or shin, pad included, because in the crawling posture a loaded hand also meets the
-  ground with its edge, where a pad-sized touch sensor read 0 N (earlier builds had one).
+* Collision: one primitive per link fitted to the link's collision mesh, the URDF foot-sole
+  boxes kept, self-contacts of near or overlapping bodies excluded (``sim.collision``).
+  Meshes remain as visual geoms (group 1), primitives are in group 3.
+* Touch pads: a box on each palm and on the front of each shin, built ``legacy`` (the default,
+  the crawl's gains were tuned on it; not facing the floor) or ``facing`` (``pads``;
+  ``sim.pads``).  The model has no MuJoCo ``touch`` sensors: :class:`TouchReader` reports as
+  each limb's touch the ground reaction of the whole hand or shin, pad included, because in
+  the crawling posture a loaded hand also meets the ground with its edge, where a pad-sized
+  touch sensor read 0 N (earlier builds had one).
 * Cameras: the URDF has no eye links (``head_without_eyes`` configuration), so ``left_eye`` and
   ``right_eye`` are attached to the ``head`` link, 0.034 m left/right of the mid-plane (iCub eye
   baseline 68 mm), 0.10 m above the head frame origin, just in front of the face, looking
@@ -94,18 +80,33 @@ import mujoco
 import numpy as np
 
 from icub_cpg.robot.icub import JOINT_NAMES, LIMBS, POSTURES, urdf_joint_limits, urdf_path
+from icub_cpg.sim import collision as _collision
+from icub_cpg.sim import pads as _pads
+from icub_cpg.sim import util as _util
+from icub_cpg.sim.collision import add_self_exclusions, replace_meshes
+from icub_cpg.sim.pads import (
+    ALL_FOURS_ROOT_QUAT,
+    GROUND_POINTS,
+    PAD_MODES,
+    PAD_REFERENCE_POSTURE,
+    add_pads,
+    check_pads,
+)
 
 __all__ = [
     "ALL_FOURS_POSTURE",
+    "ALL_FOURS_ROOT_QUAT",
     "DISTAL_BODIES",
+    "GROUND_POINTS",
     "JOINT_NAMES",
     "LIMBS",
+    "PAD_MODES",
+    "PAD_REFERENCE_POSTURE",
     "ModelInfo",
     "TouchReader",
     "build_model",
     "cache_dir",
     "model_key",
-    "pad_mode",
     "robot_spec",
     "urdf_path",
 ]
@@ -116,65 +117,33 @@ IMPRATIO = 100.0
 EFFORT_CAP = 40.0
 EFFORT_PLACEHOLDER_MIN = 1000.0  # URDF efforts at or above this (or <= 0) are placeholders
 FLOOR_FRICTION = (1.0, 0.005, 0.0001)
-EXCLUDE_TREE_DISTANCE = 2
-
 DISTAL_BODIES: tuple[str, ...] = ("l_hand", "r_hand", "l_lower_leg", "r_lower_leg")
 """The segment whose ground reaction is each limb's touch reading (LIMBS order)."""
-_PAD_BODY = {
-    "left_arm": "l_hand", "right_arm": "r_hand",
-    "left_leg": "l_lower_leg", "right_leg": "r_lower_leg",
-}  # fmt: skip
-HAND_PAD_SIZE = (0.05, 0.08)  # across palm, along fingers [m]
-KNEE_PAD_SIZE = (0.02, 0.17)  # across shin, along shin [m]
-PAD_THICKNESS = 0.01
-PAD_MODES = ("legacy", "facing")
-GROUND_POINTS: dict[str, dict[str, tuple[str, tuple[float, float, float]]]] = {
-    "legacy": {
-        "left_arm": ("l_hand", (0.188, -0.009, 0.049)),
-        "right_arm": ("r_hand", (-0.189, -0.009, 0.046)),
-        "left_leg": ("l_lower_leg", (0.148, 0.012, -0.066)),
-        "right_leg": ("r_lower_leg", (0.146, -0.030, -0.065)),
-    },
-    "facing": {
-        "left_arm": ("l_hand", (0.167, -0.010, 0.012)),
-        "right_arm": ("r_hand", (-0.164, -0.013, 0.020)),
-        "left_leg": ("l_lower_leg", (0.072, -0.019, 0.019)),
-        "right_leg": ("r_lower_leg", (0.071, 0.021, 0.019)),
-    },
-}
-"""Where each limb meets the ground on all fours, for each pad mode: a frame and a point (m)
-in it (``SimRobot.ground_points``).  Measured: the mean position of the floor contacts of
-each hand and shin in its link's frame, default crawl, 20 s, seed 0, on the flat and on an
-8 deg slope (the two agree within 7 mm, the facing pads' right hand within 13 mm).  The
-crawler uses them, with the kinematics and the base orientation, to estimate the incline it
-crawls on."""
-
 # The all-fours posture the robot is placed in (rad); within the URDF limits.
 ALL_FOURS_POSTURE: dict[str, float] = dict(POSTURES["all_fours"])
-# The pads are fixed to the body: they are placed once, on the faces that point down in the
-# 2010 crawling code's all-fours posture, whatever posture the robot is later put in.
-PAD_REFERENCE_POSTURE: dict[str, float] = {
-    **{f"{s}_shoulder_pitch": -1.2 for s in "lr"},
-    **{f"{s}_shoulder_roll": 0.35 for s in "lr"},
-    **{f"{s}_shoulder_yaw": 0.26 for s in "lr"},
-    **{f"{s}_elbow": 0.42 for s in "lr"},
-    **{f"{s}_hip_pitch": 1.4 for s in "lr"},
-    **{f"{s}_hip_roll": 0.4 for s in "lr"},
-    **{f"{s}_knee": -2.0 for s in "lr"},
-}
-# root_link orientation with the trunk horizontal, belly down, head towards world +x.
-ALL_FOURS_ROOT_QUAT = (0.0, np.sqrt(0.5), 0.0, np.sqrt(0.5))
+
+
+# (kp [N m/rad], kv [N m s/rad], armature [kg m^2]): assumed, stiff but below saturation for
+# small errors; armature ~ reflected rotor inertia of the ~1:100 harmonic drives
+WRIST_GAINS = (20.0, 0.5, 0.01)
+NECK_GAINS = (30.0, 0.5, 0.01)
+ARM_GAINS = (150.0, 3.0, 0.05)  # shoulders and elbows
+LEG_GAINS = (200.0, 5.0, 0.05)  # legs and torso
+OFFSCREEN_SIZE = (640, 480)  # largest offscreen render (video) [px]
+EYE_HALF_BASELINE = 0.034  # eye camera offset from the head's mid-plane [m] (68 mm baseline)
+EYE_POS = (0.10, 0.08)  # eye camera (up, forward) on the head frame [m]: in front of the face
+EYE_FOVY = 60.0  # vertical field of view of the eye cameras [deg]
 
 
 def _gains(joint: str) -> tuple[float, float, float]:
     """(kp [N m/rad], kv [N m s/rad], armature [kg m^2]) for a joint."""
     if "wrist" in joint:
-        return 20.0, 0.5, 0.01
+        return WRIST_GAINS
     if joint.startswith("neck"):
-        return 30.0, 0.5, 0.01
+        return NECK_GAINS
     if "shoulder" in joint or "elbow" in joint:
-        return 150.0, 3.0, 0.05
-    return 200.0, 5.0, 0.05  # legs and torso
+        return ARM_GAINS
+    return LEG_GAINS
 
 
 def cache_dir() -> Path:
@@ -225,56 +194,6 @@ def _effort_limit(effort: float) -> float:
     return effort
 
 
-# ----------------------------------------------------------------------------- geometry helpers
-def _mat2quat(mat: np.ndarray) -> np.ndarray:
-    q = np.zeros(4)
-    mujoco.mju_mat2Quat(q, np.ascontiguousarray(mat, dtype=float).ravel())
-    return q
-
-
-def _quat2mat(q) -> np.ndarray:
-    mat = np.zeros(9)
-    mujoco.mju_quat2Mat(mat, np.asarray(q, dtype=float))
-    return mat.reshape(3, 3)
-
-
-def _mesh_verts_body(model: mujoco.MjModel, geom: int) -> np.ndarray:
-    mid = model.geom_dataid[geom]
-    a, n = model.mesh_vertadr[mid], model.mesh_vertnum[mid]
-    v = model.mesh_vert[a : a + n].astype(float)
-    return v @ _quat2mat(model.geom_quat[geom]).T + model.geom_pos[geom]
-
-
-def _fit_primitive(verts: np.ndarray):
-    """Principal-axis bounding box of ``verts``; capsule if elongated, else box.
-
-    Returns (type, size, pos, quat) in the body frame.
-    """
-    mean = verts.mean(axis=0)
-    _, vecs = np.linalg.eigh(np.cov((verts - mean).T))
-    axes = vecs[:, ::-1].copy()  # columns: principal axes, largest variance first
-    if np.linalg.det(axes) < 0:
-        axes[:, 2] *= -1
-    proj = (verts - mean) @ axes
-    # trim isolated protrusions (cables, screws): 1st-99th percentile of the vertex cloud
-    lo, hi = np.percentile(proj, 1.0, axis=0), np.percentile(proj, 99.0, axis=0)
-    half = (hi - lo) / 2
-    # re-sort by extent so axis 0 is the longest
-    order = np.argsort(-half)
-    axes, lo, hi, half = axes[:, order], lo[order], hi[order], half[order]
-    if np.linalg.det(axes) < 0:
-        axes[:, 2] *= -1
-    center = mean + axes @ ((lo + hi) / 2)
-    if half[0] > 1.6 * half[1]:
-        radial = np.linalg.norm(proj[:, order[1:]] - ((lo + hi) / 2)[1:], axis=1)
-        radius = min(float(np.percentile(radial, 90.0)), half[1])
-        halflen = max(half[0] - radius, 1e-3)
-        # capsule axis is the geom z axis
-        mat = np.column_stack([axes[:, 1], axes[:, 2], axes[:, 0]])
-        return mujoco.mjtGeom.mjGEOM_CAPSULE, [radius, halflen, 0.0], center, _mat2quat(mat)
-    return mujoco.mjtGeom.mjGEOM_BOX, list(half), center, _mat2quat(axes)
-
-
 # ----------------------------------------------------------------------------- builder
 def _base_spec(urdf: Path) -> mujoco.MjSpec:
     spec = mujoco.MjSpec.from_string(_prepare_urdf(urdf))
@@ -285,8 +204,7 @@ def _base_spec(urdf: Path) -> mujoco.MjSpec:
     spec.option.impratio = IMPRATIO
     spec.option.jacobian = mujoco.mjtJacobian.mjJAC_SPARSE
     spec.compiler.autolimits = True
-    spec.visual.global_.offwidth = 640
-    spec.visual.global_.offheight = 480
+    spec.visual.global_.offwidth, spec.visual.global_.offheight = OFFSCREEN_SIZE
     spec.body("root_link").add_freejoint(name="root")
     _prune_frames(spec)
     return spec
@@ -314,64 +232,13 @@ def _prune_frames(spec: mujoco.MjSpec) -> int:
     return removed
 
 
-def _set_qpos(model, data, posture, root_quat=(1, 0, 0, 0), root_pos=(0, 0, 0)):
-    data.qpos[:] = model.qpos0
-    data.qpos[0:3] = root_pos
-    data.qpos[3:7] = root_quat
-    for name, val in posture.items():
-        data.qpos[model.jnt_qposadr[model.joint(name).id]] = val
-
-
-def _body_chain(model: mujoco.MjModel) -> dict[int, list[int]]:
-    """Path from each weld group to the world: list of weld ids (jointed bodies)."""
-    paths = {}
-    for b in range(model.nbody):
-        path, w = [], model.body_weldid[b]
-        while w != 0:
-            path.append(w)
-            w = model.body_weldid[model.body_parentid[w]]
-        paths[b] = path
-    return paths
-
-
-def _tree_distance(paths, b1: int, b2: int) -> int:
-    p1, p2 = paths[b1], paths[b2]
-    s2 = set(p2)
-    for i, w in enumerate(p1):
-        if w in s2:
-            return i + p2.index(w)
-    return len(p1) + len(p2)
-
-
-def _build_spec(name: str) -> tuple[mujoco.MjSpec, dict]:
+def _build_spec(name: str, pads: str = "legacy") -> tuple[mujoco.MjSpec, dict]:
     urdf = urdf_path(name)
     limits = _urdf_limits(name)
     spec = _base_spec(urdf)
     model0 = spec.compile()
     report: dict = {"urdf": str(urdf)}
-
-    # --- collision primitives replacing the collision meshes
-    spec_geoms = list(spec.geoms)
-    collision_meshes = []
-    for gid, g in enumerate(spec_geoms):
-        if g.type == mujoco.mjtGeom.mjGEOM_MESH and g.contype != 0:
-            collision_meshes.append((gid, g))
-    fitted = {}
-    for gid, g in collision_meshes:
-        body = model0.body(model0.geom_bodyid[gid]).name
-        gtype, size, pos, quat = _fit_primitive(_mesh_verts_body(model0, gid))
-        spec.delete(g)
-        prim = spec.body(body).add_geom(
-            name=f"{body}_col", type=gtype, size=size, pos=pos, quat=quat, group=3,
-            rgba=[0.8, 0.3, 0.3, 0.3], density=0.0,
-        )  # fmt: skip
-        prim.mass = 0.0
-        fitted[body] = (gtype, size)
-    for g in spec.geoms:
-        if g.type == mujoco.mjtGeom.mjGEOM_BOX and g.contype != 0 and not g.name:
-            g.name = f"{g.parent.name}_sole"
-            g.group = 3
-    report["fitted"] = fitted
+    report["fitted"] = replace_meshes(spec, model0)  # collision primitives for the meshes
 
     # --- joints and actuators
     for jn in JOINT_NAMES:
@@ -389,64 +256,12 @@ def _build_spec(name: str) -> tuple[mujoco.MjSpec, dict]:
         a.forcerange = [-frc, frc]
         a.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
 
-    # --- touch pads: on the side pointing down in the reference posture (with the legacy
-    # pads only meant to be: their frame is left-handed, see the module docstring)
-    facing = pad_mode() == "facing"
-    model1 = spec.compile()
-    data1 = mujoco.MjData(model1)
-    _set_qpos(model1, data1, PAD_REFERENCE_POSTURE, ALL_FOURS_ROOT_QUAT)
-    mujoco.mj_kinematics(model1, data1)
-    for limb, body in _PAD_BODY.items():
-        b = model1.body(body).id
-        rot = data1.xmat[b].reshape(3, 3)
-        down = rot.T @ np.array([0.0, 0.0, -1.0])  # world -z in body frame
-        cg = model1.geom(f"{body}_col").id
-        gmat = _quat2mat(model1.geom_quat[cg])
-        gpos = model1.geom_pos[cg].copy()
-        gsize = model1.geom_size[cg]
-        if model1.geom_type[cg] == mujoco.mjtGeom.mjGEOM_CAPSULE:
-            half_ext = np.array([gsize[0], gsize[0], gsize[1] + gsize[0]])
-        else:
-            half_ext = gsize.copy()
-        local_down = gmat.T @ down  # in primitive frame
-        across, along = HAND_PAD_SIZE if limb.endswith("arm") else KNEE_PAD_SIZE
-        capsule = model1.geom_type[cg] == mujoco.mjtGeom.mjGEOM_CAPSULE
-        if facing and capsule:
-            # a capsule (the shins) has no faces: the pad lies on the side that points down,
-            # i.e. world down with its component along the capsule axis (geom z) removed
-            radial = np.array([local_down[0], local_down[1], 0.0])
-            normal = gmat @ (radial / np.linalg.norm(radial))
-            depth, along_ax = float(gsize[0]), 2
-        else:
-            n_ax = int(np.argmax(np.abs(local_down)))  # the face nearest to facing down
-            normal = gmat[:, n_ax] * np.sign(local_down[n_ax])  # outward, body frame
-            depth = float(half_ext[n_ax])
-            along_ax = max((i for i in range(3) if i != n_ax), key=lambda i: half_ext[i])
-        # pad runs along the longest in-plane axis of the primitive (fingers / shin), pushed to
-        # the end nearest the body origin (wrist for the palm, knee for the shin)
-        along_dir = gmat[:, along_ax]
-        if np.dot(along_dir, -gpos) < 0:
-            along_dir = -along_dir
-        shift = max(half_ext[along_ax] - along / 2, 0.0)
-        center = gpos + normal * depth + along_dir * shift
-        if facing:  # (across, along, normal) right-handed: the pad's z is its normal
-            across_dir = np.cross(along_dir, normal)
-        else:  # the original, left-handed frame (see the module docstring)
-            across_dir = np.cross(normal, along_dir)
-        pad_rot = np.column_stack([across_dir, along_dir, normal])
-        pquat = _mat2quat(pad_rot)
-        pad_center = center + normal * (PAD_THICKNESS / 2 - 0.002)
-        sb = spec.body(body)
-        sb.add_geom(
-            name=f"pad_{limb}", type=mujoco.mjtGeom.mjGEOM_BOX,
-            size=[across / 2, along / 2, PAD_THICKNESS / 2], pos=pad_center, quat=pquat,
-            rgba=[0.2, 0.6, 1.0, 1.0], density=0.0, group=2,
-        )  # fmt: skip
+    add_pads(spec, pads)
 
     # --- cameras on the head (forward = +z_head, up = +y_head, left = +x_head)
     head = spec.body("head")
-    for side, x in (("left", 0.034), ("right", -0.034)):
-        head.add_camera(name=f"{side}_eye", pos=[x, 0.10, 0.08], quat=[0, 0, 1, 0], fovy=60.0)
+    for side, x in (("left", EYE_HALF_BASELINE), ("right", -EYE_HALF_BASELINE)):
+        head.add_camera(name=f"{side}_eye", pos=[x, *EYE_POS], quat=[0, 0, 1, 0], fovy=EYE_FOVY)
     spec.body("root_link").add_camera(
         name="track", mode=mujoco.mjtCamLight.mjCAMLIGHT_TRACKCOM, pos=[0.0, -2.0, 0.3],
         xyaxes=[1, 0, 0, 0, 0.15, 1],
@@ -475,87 +290,57 @@ def _build_spec(name: str) -> tuple[mujoco.MjSpec, dict]:
     del tex, mat
 
     # --- self-collision exclusions
-    model2 = spec.compile()
-    paths = _body_chain(model2)
-    excl: set[tuple[str, str]] = set()
-    col_bodies = sorted(
-        {int(model2.geom_bodyid[g]) for g in range(model2.ngeom) if model2.geom_contype[g]} - {0}
-    )
-    for i, b1 in enumerate(col_bodies):
-        for b2 in col_bodies[i + 1 :]:
-            if model2.body_weldid[b1] == model2.body_weldid[b2]:
-                continue
-            if _tree_distance(paths, b1, b2) <= EXCLUDE_TREE_DISTANCE:
-                excl.add((model2.body(b1).name, model2.body(b2).name))
-    data2 = mujoco.MjData(model2)
-    overlap = set()
-    # zero posture, both raw (qpos = 0) and clipped to the joint limits (elbow >= 0.26 rad)
-    clipped = {jn: float(np.clip(0.0, *limits[jn][:2])) for jn in JOINT_NAMES}
-    for posture in ({}, clipped):
-        _set_qpos(model2, data2, posture, root_pos=(0, 0, 2.0))
-        mujoco.mj_forward(model2, data2)
-        for c in data2.contact[: data2.ncon]:
-            b1, b2 = model2.geom_bodyid[c.geom1], model2.geom_bodyid[c.geom2]
-            if b1 and b2:
-                overlap.add(tuple(sorted((model2.body(b1).name, model2.body(b2).name))))
-    excl |= overlap
-    report["excluded_by_tree"] = len(excl - overlap)
-    report["excluded_by_overlap"] = sorted(overlap)
-    for b1, b2 in sorted(excl):
-        spec.add_exclude(bodyname1=b1, bodyname2=b2)
+    report["excluded_by_tree"], report["excluded_by_overlap"] = add_self_exclusions(spec, limits)
     return spec, report
 
 
-def pad_mode() -> str:
-    """How the touch pads are placed: ``$ICUB_CPG_PADS``, ``legacy`` (default) or ``facing``.
-
-    ``legacy`` is the builder the crawl's gains were tuned on (pads in a left-handed frame,
-    not facing the floor); ``facing`` puts each pad, in a right-handed frame, on the side of
-    its hand or shin that points down in ``PAD_REFERENCE_POSTURE``, the same on both sides.
-    """
-    mode = os.environ.get("ICUB_CPG_PADS", "legacy") or "legacy"
-    if mode not in PAD_MODES:
-        raise ValueError(f"ICUB_CPG_PADS: expected one of {', '.join(PAD_MODES)}, got {mode!r}")
-    return mode
+_BUILDERS = (_collision, _pads, _util)  # besides this file: the sources a model is built by
 
 
-def _cache_key(name: str) -> str:
+def _cache_key(name: str, pads: str) -> str:
     h = hashlib.sha256()
-    pads = pad_mode()
-    if pads != "legacy":  # (legacy keys stay what they were)
-        h.update(pads.encode())
+    h.update(pads.encode())
     h.update(urdf_path(name).read_bytes())
     h.update(str(urdf_path(name)).encode())
     h.update(BUILDER_VERSION.encode())
     h.update(mujoco.__version__.encode())
     h.update(Path(__file__).read_bytes())
+    for module in _BUILDERS:
+        h.update(Path(module.__file__).read_bytes())
     return h.hexdigest()[:16]
 
 
-def model_key(name: str) -> str:
-    """Cache key of the robot model ``name`` (changes with URDF, builder and MuJoCo version)."""
+def model_key(name: str, pads: str = "legacy") -> str:
+    """Cache key of the robot model ``name`` with the ``pads`` build (changes with URDF,
+    builder and MuJoCo version)."""
     if not re.fullmatch(r"[A-Za-z0-9_\-]+", name):
         raise ValueError(f"bad robot name {name!r}")
-    return _cache_key(name)
+    return _cache_key(name, check_pads(pads))
 
 
-def robot_spec(name: str = "iCubGazeboV2_5") -> mujoco.MjSpec:
+def robot_spec(name: str = "iCubGazeboV2_5", pads: str = "legacy") -> mujoco.MjSpec:
     """Editable ``MjSpec`` of the robot (plus floor), e.g. to add world elements.
 
     Loaded from the cached MJCF written by ``build_model`` (built first if missing).
     """
-    key = model_key(name)
+    key = model_key(name, pads)
     xml = cache_dir() / f"{name}-{key}.xml"
     if not xml.exists():
-        build_model(name)
+        build_model(name, pads)
     if xml.exists():
         return mujoco.MjSpec.from_string(xml.read_text())
-    return _build_spec(name)[0]
+    return _build_spec(name, pads)[0]
 
 
-def build_model(name: str = "iCubGazeboV2_5", *, use_cache: bool = True) -> mujoco.MjModel:
-    """Return the MuJoCo model of the iCub ``name`` (an ``icub-models`` robot name)."""
-    key = model_key(name)
+def build_model(
+    name: str = "iCubGazeboV2_5", pads: str = "legacy", *, use_cache: bool = True
+) -> mujoco.MjModel:
+    """Return the MuJoCo model of the iCub ``name`` (an ``icub-models`` robot name).
+
+    ``pads``: how the touch pads are built, ``legacy`` (the default, the one the crawl's gains
+    were tuned on) or ``facing`` (``sim.pads``); ``ValueError`` naming ``pads`` otherwise.
+    """
+    key = model_key(name, pads)
     cdir = cache_dir()
     mjb = cdir / f"{name}-{key}.mjb"
     if use_cache and mjb.exists():
@@ -563,7 +348,7 @@ def build_model(name: str = "iCubGazeboV2_5", *, use_cache: bool = True) -> mujo
             return mujoco.MjModel.from_binary_path(str(mjb))
         except Exception:  # corrupt cache: rebuild
             pass
-    spec, _ = _build_spec(name)
+    spec, _ = _build_spec(name, pads)
     model = spec.compile()
     if use_cache:
         cdir.mkdir(parents=True, exist_ok=True)

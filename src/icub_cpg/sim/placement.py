@@ -15,7 +15,8 @@ import mujoco
 import numpy as np
 
 from icub_cpg.sim.floor import floor_normal, slope_quat
-from icub_cpg.sim.model import ALL_FOURS_POSTURE, ALL_FOURS_ROOT_QUAT
+from icub_cpg.sim.model import ALL_FOURS_POSTURE
+from icub_cpg.sim.pads import ALL_FOURS_ROOT_QUAT
 from icub_cpg.sim.util import set_joints
 
 __all__ = ["CLEARANCE", "lowest_point", "place_all_fours", "place_sitting", "robot_geoms"]

@@ -18,7 +18,8 @@ from icub_cpg.robot.icub import JOINT_NAMES, LIMBS, urdf_joint_limits
 from icub_cpg.robot.protocol import CameraInfo, DrumInfo, Hit, Reading
 from icub_cpg.sim.drums import PEDAL_SIZE, marker_offset, marker_size, move_drum
 from icub_cpg.sim.floor import floor_normal
-from icub_cpg.sim.model import GROUND_POINTS, ModelInfo, TouchReader, pad_mode
+from icub_cpg.sim.model import TIMESTEP, ModelInfo, TouchReader
+from icub_cpg.sim.pads import GROUND_POINTS, check_pads
 from icub_cpg.sim.worlds import DrumStand, Flat, World, build_world, initial_state
 
 TORSO_BODIES = ("root_link", "torso_1", "torso_2", "chest")
@@ -120,7 +121,17 @@ class SimKinematics:
 
 
 class SimRobot:
-    """The simulated iCub in a MuJoCo world (a :class:`Robot`)."""
+    """The simulated iCub in a MuJoCo world (a :class:`Robot`).
+
+    ``world``: a ``sim.worlds`` world (default ``Flat()``); ``model``: an ``icub-models`` robot
+    name; ``seed``: of the start-posture perturbation, ``noise`` its standard deviation [rad];
+    ``timestep``: physics step in (0, ``MAX_TIMESTEP``] s (default the model's 2 ms);
+    ``posture``: ``all_fours`` or ``sitting``; ``pads``: the touch pad build, ``legacy`` (the
+    default) or ``facing`` (``sim.pads``).
+    """
+
+    MAX_TIMESTEP = TIMESTEP
+    """Largest physics step [s]: the model's default (``sim.model.TIMESTEP``), no coarser."""
 
     def __init__(
         self,
@@ -130,12 +141,14 @@ class SimRobot:
         noise: float = 0.01,
         timestep: float | None = None,
         posture: str = "all_fours",
+        pads: str = "legacy",
     ) -> None:
         self.world = world if world is not None else Flat()
         self.model_name = model
-        self.model = build_world(self.world, model)
+        self.pads = check_pads(pads)
+        self.model = build_world(self.world, model, pads=self.pads)
         if timestep is not None:
-            if not (0 < timestep <= 2e-3):
+            if not (0 < timestep <= self.MAX_TIMESTEP):
                 raise ValueError(f"timestep: expected a value in (0, 0.002] s, got {timestep!r}")
             self.model.opt.timestep = timestep
         self.info = ModelInfo.from_model(self.model)
@@ -147,7 +160,7 @@ class SimRobot:
             self.data.qpos[self.info.qpos_adr] = np.clip(q, lo, hi)
             self.data.ctrl[self.info.actuator_ids] = self.data.qpos[self.info.qpos_adr]
             mujoco.mj_forward(self.model, self.data)
-        self._ground_points = GROUND_POINTS[pad_mode()]  # the pads the model was built with
+        self._ground_points = GROUND_POINTS[self.pads]  # the pads the model was built with
         self._vel = urdf_joint_limits(model).velocity.copy()
         self._kin = SimKinematics(self.model, self.info.qpos_adr)
         self._touch = TouchReader(self.model)
@@ -200,7 +213,7 @@ class SimRobot:
     @property
     def ground_points(self) -> dict[str, tuple[str, tuple[float, float, float]]]:
         """Where each limb meets the ground on all fours: limb -> (frame, point in it, m), for
-        the touch pads this model has (``sim.model.GROUND_POINTS``)."""
+        the touch pads this model has (``sim.pads.GROUND_POINTS``)."""
         return self._ground_points
 
     def read(self) -> Reading:
