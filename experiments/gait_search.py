@@ -19,8 +19,8 @@ of a wide search that meet every target, and the nearest misses.
         [--base '{"touchdown_from": 0.3}' | --around search.jsonl:17] [--screen wide]
     .venv/bin/python experiments/gait_search.py --rank search.jsonl
 
-With ``ICUB_CPG_PADS=facing`` in the environment the candidates crawl on the model with the
-touch pads facing the floor (``sim.model.pad_mode``) instead of the legacy pads.
+With ``--pads facing`` the candidates crawl on the model with the touch pads facing the floor
+(``sim.pads``) instead of the legacy pads.
 """
 
 from __future__ import annotations
@@ -82,9 +82,9 @@ def joint_values(posture: dict[str, float]) -> dict[str, float]:
     return out
 
 
-def run_job(job: tuple[dict[str, Any], dict[str, float], tuple]) -> dict[str, Any]:
-    """One crawl with a posture override (in a worker process)."""
-    kw, joints, (seed, duration, fault, slope, push, extra) = job
+def run_job(job: tuple[dict[str, Any], dict[str, float], tuple, str]) -> dict[str, Any]:
+    """One crawl with a posture override (in a worker process) on the ``pads`` touch pads."""
+    kw, joints, (seed, duration, fault, slope, push, extra), pads = job
     from icub_cpg.analysis.gait import diagonal_gaps
     from icub_cpg.behaviors.crawl import CrawlParams
     from icub_cpg.cli.crawl import crawl_once, summary
@@ -97,7 +97,7 @@ def run_job(job: tuple[dict[str, Any], dict[str, float], tuple]) -> dict[str, An
     try:
         rec, _ = crawl_once(CrawlParams(**{**kw, **extra}), duration,
                             world=Slope(slope) if slope else Flat(), seed=seed,
-                            touch_fault=fault, push_ns=push)  # fmt: skip
+                            touch_fault=fault, push_ns=push, pads=pads)  # fmt: skip
     except ValueError as exc:  # e.g. no trunk pitch puts hands and knees on the floor
         return {"error": str(exc)}
     s = summary(rec)
@@ -154,6 +154,8 @@ def main() -> None:
     ap.add_argument("--base", default="{}", help="JSON CrawlParams changes to search around")
     ap.add_argument("--around", metavar="FILE:LINE", help="search around an earlier candidate")
     ap.add_argument("--screen", choices=("quick", "wide"), default="quick")
+    ap.add_argument("--pads", choices=("legacy", "facing"), default="legacy",
+                    help="touch pad build of the model (default: legacy)")  # fmt: skip
     args = ap.parse_args()
     if args.rank:
         print("\n".join(rank(args.rank)[:20]))
@@ -186,7 +188,7 @@ def main() -> None:
         posture = {k: step(base_posture[k], *r) for k, r in POSTURE_RANGES.items()}
         cands.append((kw, posture))
     screen = WIDE if args.screen == "wide" else SCENARIOS
-    jobs = [(kw, joint_values(p), sc) for kw, p in cands for _, sc in screen]
+    jobs = [(kw, joint_values(p), sc, args.pads) for kw, p in cands for _, sc in screen]
     with get_context("spawn").Pool(2) as pool, open(args.out, "a") as f:
         res = list(tqdm(pool.imap(run_job, jobs), total=len(jobs), file=sys.stderr))
         n = len(screen)

@@ -10,7 +10,7 @@ axes and link frames, checked at the all-fours posture), so the variants change 
   inertias made mirror-symmetric.
 
 Found (builder 7): the drift goes with the collision geometry, and the touch pads alone
-carry it.  ``sim.model`` builds each pad's frame from (across, along, normal) with
+carry it.  ``sim.pads`` (legacy build) makes each pad's frame from (across, along, normal) with
 across = normal x along, a left-handed matrix, so the quaternion it becomes does not put
 the pad's face down; and on a capsule (the shins) the face is snapped to one of its
 arbitrary radial axes.  The two knee pads therefore sit differently on the two shins.
@@ -63,20 +63,20 @@ def _pairs(names: list[str], source: str) -> list[tuple[str, str]]:
 
 def _inertia(model: Any, rot: np.ndarray, i: int) -> np.ndarray:
     """Body ``i``'s inertia matrix in the root frame."""
-    from icub_cpg.sim.model import _quat2mat
+    from icub_cpg.sim.util import quat2mat
 
-    q = _quat2mat(model.body_iquat[i])
+    q = quat2mat(model.body_iquat[i])
     return rot[i] @ q @ np.diag(model.body_inertia[i]) @ q.T @ rot[i].T
 
 
 def _set_inertia(model: Any, rot: np.ndarray, i: int, inertia: np.ndarray) -> None:
     """Store a root-frame inertia matrix as body ``i``'s principal axes and moments."""
-    from icub_cpg.sim.model import _mat2quat
+    from icub_cpg.sim.util import mat2quat
 
     w, v = np.linalg.eigh(rot[i].T @ inertia @ rot[i])
     if np.linalg.det(v) < 0:
         v[:, 0] = -v[:, 0]
-    model.body_iquat[i] = _mat2quat(v)
+    model.body_iquat[i] = mat2quat(v)
     model.body_inertia[i] = w
 
 
@@ -96,7 +96,7 @@ def mirror_inertia(model: Any, source: str) -> None:
 def mirror_geoms(model: Any, source: str, only: str = "") -> None:
     """The same for the limbs' collision primitives and touch pads (type, size, pose); with
     ``only``, just the geoms whose names start with it."""
-    from icub_cpg.sim.model import _mat2quat, _quat2mat
+    from icub_cpg.sim.util import mat2quat, quat2mat
 
     rot, pos = _frames(model)
     names = [model.geom(i).name for i in range(model.ngeom)]
@@ -104,7 +104,7 @@ def mirror_geoms(model: Any, source: str, only: str = "") -> None:
     for na, nb in _pairs([n for n in names if n], source):
         a, b = model.geom(na).id, model.geom(nb).id
         ba, bb = model.geom_bodyid[a], model.geom_bodyid[b]
-        ga = rot[ba] @ _quat2mat(model.geom_quat[a])
+        ga = rot[ba] @ quat2mat(model.geom_quat[a])
         ca = pos[ba] + rot[ba] @ model.geom_pos[a]
         model.geom_type[b] = model.geom_type[a]
         model.geom_size[b] = model.geom_size[a]
@@ -112,7 +112,7 @@ def mirror_geoms(model: Any, source: str, only: str = "") -> None:
         model.geom_aabb[b] = model.geom_aabb[a]
         model.geom_pos[b] = rot[bb].T @ (MIRROR @ ca - pos[bb])
         # the mirror image flipped along the geom's y axis again: a rotation, the same shape
-        model.geom_quat[b] = _mat2quat(rot[bb].T @ MIRROR @ ga @ MIRROR)
+        model.geom_quat[b] = mat2quat(rot[bb].T @ MIRROR @ ga @ MIRROR)
 
 
 def symmetric_trunk(model: Any) -> None:
@@ -163,8 +163,8 @@ def _run(job: tuple[str, int]) -> float:
 
     variant, seed = job
 
-    def build(world: Any, model_name: str) -> Any:
-        m = build_world(world, model_name)
+    def build(world: Any, model_name: str, *, pads: str = "legacy") -> Any:
+        m = build_world(world, model_name, pads=pads)
         symmetrize(m, VARIANTS[variant])
         return m
 
