@@ -85,6 +85,15 @@ __all__ = [
 WORLD_VERSION = "1"
 MAX_SLOPE_DEG = 20.0
 REST_S = 2.0  # physics run by initial_state so that a floor robot starts at rest
+# accepted ranges of the world options [m]: generous bounds that catch unit mistakes
+OBJECT_SIZE = (0.01, 5.0)  # an object's extents: from a marker card to a wall
+OBJECT_POS = (-50.0, 50.0)  # an object's (x, y): a room
+DRUM_POS = (-2.0, 2.0)  # a drum head's centre rel. root: past the sticks' ~0.7 m reach
+DRUM_RADIUS = (0.02, 0.5)
+DRUM_DEPTH = (0.01, 0.6)
+PEDAL_GAP = (0.0, 0.1)  # a pedal's top below its sole
+ROOT_HEIGHT = (0.45, 1.5)  # the drummer's root link above the floor
+STICK_LENGTH = (0.1, 0.6)
 _BUILDERS = (aruco, drums, drumstand, floor)  # besides this file: what a world's model holds
 
 
@@ -109,12 +118,12 @@ class _Object:
             raise ValueError(f"shape must be 'box' or 'cylinder', got {self.shape!r}")
         if len(self.size) != 3:
             raise ValueError("size must have 3 entries")
-        size = tuple(finite(f"size[{i}]", s, 0.01, 5.0) for i, s in enumerate(self.size))
+        size = tuple(finite(f"size[{i}]", s, *OBJECT_SIZE) for i, s in enumerate(self.size))
         if self.shape == "cylinder" and size[0] != size[1]:
             raise ValueError("size: a cylinder needs size[0] == size[1] (diameter)")
         if len(self.pos) != 2:
             raise ValueError("pos must be (x, y)")
-        pos = tuple(finite(f"pos[{i}]", p, -50.0, 50.0) for i, p in enumerate(self.pos))
+        pos = tuple(finite(f"pos[{i}]", p, *OBJECT_POS) for i, p in enumerate(self.pos))
         object.__setattr__(self, "size", size)
         object.__setattr__(self, "pos", pos)
         object.__setattr__(self, "yaw", finite("yaw", self.yaw, -2 * math.pi, 2 * math.pi))
@@ -192,11 +201,11 @@ class Drum:
             raise ValueError(f"kind must be 'drum' or 'pedal', got {self.kind!r}")
         if len(self.pos) != 3:
             raise ValueError("pos must be (x, y, z)")
-        pos = tuple(finite(f"pos[{i}]", p, -2.0, 2.0) for i, p in enumerate(self.pos))
+        pos = tuple(finite(f"pos[{i}]", p, *DRUM_POS) for i, p in enumerate(self.pos))
         object.__setattr__(self, "pos", pos)
-        object.__setattr__(self, "radius", finite("radius", self.radius, 0.02, 0.5))
-        object.__setattr__(self, "depth", finite("depth", self.depth, 0.01, 0.6))
-        object.__setattr__(self, "gap", finite("gap", self.gap, 0.0, 0.1))
+        object.__setattr__(self, "radius", finite("radius", self.radius, *DRUM_RADIUS))
+        object.__setattr__(self, "depth", finite("depth", self.depth, *DRUM_DEPTH))
+        object.__setattr__(self, "gap", finite("gap", self.gap, *PEDAL_GAP))
         object.__setattr__(self, "marker_id", check_marker_id("marker_id", self.marker_id))
         if self.kind == "pedal" and self.foot not in ("left", "right"):
             raise ValueError(f"foot must be 'left' or 'right' for a pedal, got {self.foot!r}")
@@ -221,8 +230,10 @@ class DrumStand:
     stick_length: float = 0.3
 
     def __post_init__(self):
-        object.__setattr__(self, "root_height", finite("root_height", self.root_height, 0.45, 1.5))
-        length = finite("stick_length", self.stick_length, 0.1, 0.6)
+        object.__setattr__(
+            self, "root_height", finite("root_height", self.root_height, *ROOT_HEIGHT)
+        )
+        length = finite("stick_length", self.stick_length, *STICK_LENGTH)
         object.__setattr__(self, "stick_length", length)
         drums = tuple(self.drums)
         names = [d.name for d in drums]
