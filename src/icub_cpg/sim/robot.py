@@ -149,7 +149,9 @@ class SimRobot:
         self.model = build_world(self.world, model, pads=self.pads)
         if timestep is not None:
             if not (0 < timestep <= self.MAX_TIMESTEP):
-                raise ValueError(f"timestep: expected a value in (0, 0.002] s, got {timestep!r}")
+                raise ValueError(
+                    f"timestep: expected a value in (0, {self.MAX_TIMESTEP}] s, got {timestep!r}"
+                )
             self.model.opt.timestep = timestep
         self.info = ModelInfo.from_model(self.model)
         self.data = initial_state(self.model, self.world, posture=posture)
