@@ -8,7 +8,6 @@ About 3 min on 2 cores (``make report``):
 from __future__ import annotations
 
 import argparse
-import json
 import math
 from collections.abc import Callable
 from pathlib import Path
@@ -18,6 +17,7 @@ import numpy as np
 
 from icub_cpg.analysis.gait import diagonal_gaps, phase_apart
 from icub_cpg.analysis.gait_plots import infant_stats
+from icub_cpg.analysis.records import plain, strict_json
 from icub_cpg.runs.seeds import TUNING_SEEDS, holdout
 from icub_cpg.runs.sweep import INFANT_STANCES, SWEEP_RAMP_S, CrawlJob, run_many
 
@@ -191,7 +191,7 @@ def main(argv: list[str] | None = None, run: Callable[..., list[Run]] = run_many
     ap.add_argument("--scheduler", help="a running Dask scheduler (default: a local cluster)")
     args = ap.parse_args(argv)
     todo, tags = jobs()
-    results = run(todo, label="crawl report", scheduler=args.scheduler)
+    results = [plain(r) for r in run(todo, label="crawl report", scheduler=args.scheduler)]
     by: dict[str, list[Run]] = {}
     for tag, r in zip(tags, results, strict=True):
         by.setdefault(tag, []).append(r)
@@ -200,8 +200,7 @@ def main(argv: list[str] | None = None, run: Callable[..., list[Run]] = run_many
     report = {"targets": [{"target": t, "measured": m, "met": ok} for t, m, ok in rows],
               "infant": infant, "runs": by}  # fmt: skip
     OUT.mkdir(parents=True, exist_ok=True)
-    text = json.dumps(report, indent=1, default=str, allow_nan=False)
-    (OUT / "crawl.json").write_text(text + "\n")
+    (OUT / "crawl.json").write_text(strict_json(report, indent=1) + "\n")
     (OUT / "crawl.md").write_text(markdown(by, rows))
     print((OUT / "crawl.md").read_text().split("## Every run")[0])
 
