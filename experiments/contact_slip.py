@@ -26,11 +26,9 @@ import numpy as np
 
 from icub_cpg.behaviors.crawl import PITCH, Crawler, CrawlParams
 from icub_cpg.behaviors.loop import run
-from icub_cpg.robot import icub
-from icub_cpg.robot.icub import LIMBS
+from icub_cpg.robot.icub import LIMBS, POSTURES
 from icub_cpg.robot.protocol import Reading
 from icub_cpg.robot.safety import SafeRobot
-from icub_cpg.sim import model as sim_model
 from icub_cpg.sim.model import TouchReader
 from icub_cpg.sim.robot import SimRobot
 
@@ -45,11 +43,9 @@ def main() -> None:
     ap.add_argument("--posture", default="{}", help="JSON of all-fours joint overrides")
     ap.add_argument("--kp-scale", type=float, default=1.0)
     args = ap.parse_args()
-    override = json.loads(args.posture)
-    icub.POSTURES["all_fours"].update(override)
-    sim_model.ALL_FOURS_POSTURE.update(override)
+    posture = {**POSTURES["all_fours"], **json.loads(args.posture)}
 
-    robot = SimRobot(seed=0)
+    robot = SimRobot(seed=0, posture_joints=posture)
     m = robot.model
     for i in range(m.nu):
         name = m.actuator(i).name
@@ -58,7 +54,7 @@ def main() -> None:
             m.actuator_biasprm[i, 1] *= args.kp_scale
             m.actuator_biasprm[i, 2] *= args.kp_scale**0.5
     touch = TouchReader(m)
-    crawler = Crawler(CrawlParams(**json.loads(args.params)))
+    crawler = Crawler(CrawlParams(**json.loads(args.params)), posture=posture)
     acc = np.zeros((2, 4, 4))  # phase, limb: sum Fn, Fn*vx, Fn*|vt|, Fn*Ft/Fn
     rest = np.zeros((4, 3))
     n_rest = 0

@@ -88,16 +88,14 @@ def run_job(job: tuple[dict[str, Any], dict[str, float], tuple]) -> dict[str, An
     from icub_cpg.analysis.gait import diagonal_gaps
     from icub_cpg.behaviors.crawl import CrawlParams
     from icub_cpg.cli.crawl import crawl_once, summary
-    from icub_cpg.robot import icub
-    from icub_cpg.sim import model as sim_model
+    from icub_cpg.robot.icub import POSTURES
     from icub_cpg.sim.worlds import Flat, Slope
 
-    icub.POSTURES["all_fours"].update(joints)  # placement and controller both use it
-    sim_model.ALL_FOURS_POSTURE.update(joints)
+    posture = {**POSTURES["all_fours"], **joints}  # placement and controller both use it
     try:
         rec, _ = crawl_once(CrawlParams(**{**kw, **extra}), duration,
                             world=Slope(slope) if slope else Flat(), seed=seed,
-                            touch_fault=fault, push_ns=push)  # fmt: skip
+                            touch_fault=fault, push_ns=push, posture=posture)  # fmt: skip
     except ValueError as exc:  # e.g. no trunk pitch puts hands and knees on the floor
         return {"error": str(exc)}
     s = summary(rec)

@@ -14,13 +14,12 @@ from __future__ import annotations
 
 import argparse
 import json
+from collections.abc import Mapping
 
 import mujoco
 import numpy as np
 
-from icub_cpg.robot import icub
-from icub_cpg.robot.icub import JOINT_NAMES
-from icub_cpg.sim import model as sim_model
+from icub_cpg.robot.icub import JOINT_NAMES, POSTURES
 from icub_cpg.sim.robot import SimRobot
 from icub_cpg.sim.worlds import lowest_point
 
@@ -31,9 +30,10 @@ LIMB = {
 """limb: (pitch joint, distal body, sign of the joint change that moves the limb forward)."""
 
 
-def arcs(amplitude: float) -> dict[str, list[float]]:
-    """Lowest-point height (mm) of the left hand and knee at -A, 0, +A along the swing."""
-    robot = SimRobot(seed=0)
+def arcs(amplitude: float, posture: Mapping[str, float] | None = None) -> dict[str, list[float]]:
+    """Lowest-point height (mm) of the left hand and knee at -A, 0, +A along the swing, in the
+    all-fours placement of ``posture`` (joint angles, rad; default ``POSTURES["all_fours"]``)."""
+    robot = SimRobot(seed=0, posture_joints=posture)
     m, d0 = robot.model, robot.data
     d = mujoco.MjData(m)
     adr = robot.info.qpos_adr
@@ -57,10 +57,8 @@ def main() -> None:
     ap.add_argument("--amplitude", type=float, default=0.25, help="pitch change (rad)")
     ap.add_argument("--posture", default="{}", help="JSON of joint overrides")
     args = ap.parse_args()
-    override = json.loads(args.posture)
-    icub.POSTURES["all_fours"].update(override)
-    sim_model.ALL_FOURS_POSTURE.update(override)
-    for limb, (back, mid, fwd) in arcs(args.amplitude).items():
+    posture = {**POSTURES["all_fours"], **json.loads(args.posture)}
+    for limb, (back, mid, fwd) in arcs(args.amplitude, posture).items():
         print(f"{limb}: lowest point {back:+.1f} mm (back) {mid:+.1f} (mid) {fwd:+.1f} (forward)")
 
 

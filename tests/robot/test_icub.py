@@ -12,6 +12,7 @@ from icub_cpg.robot.icub import (
     PARTS,
     POSTURES,
     indices,
+    posture_angles,
     posture_vector,
     urdf_joint_limits,
 )
@@ -54,3 +55,43 @@ def test_indices_refuse_unknown_names() -> None:
     assert indices(["torso_pitch", "l_knee"]).tolist() == [0, 23]
     with pytest.raises(ValueError, match=r"^joints:"):
         indices(["l_tail"])
+
+
+def test_postures_are_read_only() -> None:
+    with pytest.raises(TypeError):
+        POSTURES["all_fours"]["l_knee"] = 0.0  # type: ignore[index]
+    with pytest.raises(TypeError):
+        POSTURES["crouch"] = {}  # type: ignore[index]
+
+
+def test_a_posture_is_a_name_or_a_joint_mapping() -> None:
+    lim = urdf_joint_limits()
+    mine = {**POSTURES["sitting"], "l_knee": -0.5}
+    q = posture_vector(mine, lim.lower, lim.upper)
+    assert q[JOINT_NAMES.index("l_knee")] == -0.5
+    named = posture_vector("sitting", lim.lower, lim.upper)
+    assert np.flatnonzero(q != named).tolist() == [JOINT_NAMES.index("l_knee")]
+    assert posture_angles("sitting") is POSTURES["sitting"]
+    assert dict(posture_angles(mine)) == mine
+
+
+@pytest.mark.parametrize(
+    ("posture", "match"),
+    [
+        ("crouch", r"^posture: unknown posture 'crouch' \(known: all_fours, sitting\)"),
+        ({"l_tail": 0.1}, r"^posture: unknown joint names \['l_tail'\]"),
+        ({"l_knee": float("nan")}, r"^posture: l_knee: expected a finite angle"),
+        ({"l_knee": "bent"}, r"^posture: l_knee: expected a finite angle"),
+    ],
+)
+def test_a_bad_posture_is_refused_naming_it(posture: object, match: str) -> None:
+    lim = urdf_joint_limits()
+    with pytest.raises(ValueError, match=match):
+        posture_vector(posture, lim.lower, lim.upper)  # type: ignore[arg-type]
+
+
+def test_the_postures_come_from_the_data_file() -> None:
+    from icub_cpg.data import load
+
+    values = load("postures")["values"]
+    assert {k: dict(v) for k, v in POSTURES.items()} == values

@@ -47,6 +47,19 @@ def test_sitting_stays_up() -> None:
     assert "root_link" in robot.floor_contacts()
 
 
+def test_a_posture_given_by_its_joints_is_placed_without_changing_the_named_one() -> None:
+    from icub_cpg.robot.icub import POSTURES
+
+    hip = JOINT_NAMES.index("l_hip_pitch")
+    joints = {**POSTURES["all_fours"], "l_hip_pitch": 1.0, "r_hip_pitch": 1.0}
+    moved, named = SimRobot(noise=0.0, posture_joints=joints), SimRobot(noise=0.0)
+    # the position targets hold the placed posture; the joint settles near it under load
+    for robot, want in ((moved, 1.0), (named, 1.124)):
+        assert robot.data.ctrl[robot.info.actuator_ids][hip] == pytest.approx(want, abs=1e-12)
+        assert robot.read().q[hip] == pytest.approx(want, abs=0.03)
+    assert POSTURES["all_fours"]["l_hip_pitch"] == 1.124
+
+
 def _trajectory(seed: int) -> np.ndarray:
     robot = SimRobot(seed=seed)
     out = []

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from icub_cpg.robot.icub import base_heading
+from icub_cpg.robot.icub import DIAGONALS, base_heading
 
 LIMBS = ("left_arm", "right_arm", "left_leg", "right_leg")
 
@@ -112,10 +112,6 @@ def phase_apart(phase: dict[str, float | None], a: str, b: str) -> float | None:
         return None
     d = (pa - pb) % 1.0
     return min(d, 1.0 - d)
-
-
-DIAGONALS = (("left_arm", "right_leg"), ("right_arm", "left_leg"))
-"""The limb pairs that touch down together in a trot."""
 
 
 def diagonal_gaps(phase: dict[str, float | None]) -> list[float | None]:

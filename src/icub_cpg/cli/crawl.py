@@ -6,7 +6,7 @@ import argparse
 import math
 import sys
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -52,8 +52,12 @@ def crawl_once(
     video: Path | None = None,
     progress: str | None = None,
     changes: Sequence[tuple[float, dict[str, Any]]] = (),
+    posture: Mapping[str, float] | None = None,
 ) -> tuple[CrawlRun, Any]:
     """Run the crawler once in simulation; returns the record and the behaviour.
+
+    ``posture``: all-fours joint angles (rad, by name) to place the robot in and crawl about,
+    instead of ``POSTURES["all_fours"]``.
 
     ``changes``: ``(t, {field: value})`` pairs, ``CrawlParams`` changes sent to the running
     crawler ``t`` s after the start (``Crawler.set_params``), e.g. a new stance duration."""
@@ -63,14 +67,14 @@ def crawl_once(
     from icub_cpg.robot.safety import SafeRobot
     from icub_cpg.sim.robot import SimRobot
 
-    robot = SimRobot(world=world, model=model, seed=seed)
+    robot = SimRobot(world=world, model=model, seed=seed, posture_joints=posture)
     if touch_fault:
         robot.fail_touch([touch_fault])
     if push_ns:
         robot.push(np.array([0.0, push_ns, 0.0]), at=duration / 2)
     recording = start_video(robot, video)
     safe = SafeRobot(robot)
-    crawler = Crawler(params)
+    crawler = Crawler(params, posture="all_fours" if posture is None else posture)
     pending = sorted(changes, key=lambda c: c[0])
     for t_change, kw in pending:  # refused before the run, not in the middle of it
         if not math.isfinite(t_change) or not 0.0 <= t_change <= duration:

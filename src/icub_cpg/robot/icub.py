@@ -6,12 +6,17 @@ module parses XML only and imports no simulator.
 
 from __future__ import annotations
 
+import math
 import xml.etree.ElementTree as ET
+from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
+from types import MappingProxyType
 
 import numpy as np
+
+from icub_cpg.data import load
 
 PARTS: dict[str, tuple[str, ...]] = {
     "torso": ("torso_pitch", "torso_roll", "torso_yaw"),
@@ -39,6 +44,9 @@ JOINT_NAMES: tuple[str, ...] = tuple(j for part in PARTS.values() for j in part)
 LIMBS: tuple[str, ...] = ("left_arm", "right_arm", "left_leg", "right_leg")
 """Limb order everywhere (the seed's Table 1)."""
 
+DIAGONALS: tuple[tuple[str, str], ...] = (("left_arm", "right_leg"), ("right_arm", "left_leg"))
+"""The limb pairs that touch down together in a trot."""
+
 LIMB_DOFS: dict[str, tuple[str, ...]] = {limb: PARTS[limb][:4] for limb in LIMBS}
 """The 4 actively controlled joints per limb: shoulder pitch/roll/yaw + elbow, hip
 pitch/roll/yaw + knee (the seed's crawling and drumming sets)."""
@@ -56,42 +64,26 @@ DRUM_DOFS: tuple[str, ...] = (*(j for limb in LIMBS for j in LIMB_DOFS[limb]), *
 VELOCITY_CAP = 5.0
 """Speed limit (rad/s) used where the URDF holds a placeholder (arms, torso, head say 50000)."""
 
-POSTURES: dict[str, dict[str, float]] = {
-    # The 2010 crawling code's all-fours values (shoulder pitch -1.2, elbow 0.42, hip pitch
-    # 1.4, torso straight) saturate this model's 40 N m torso pitch and shoulder pitch
-    # actuators (40 % and 28 % of the time while crawling) and put 72 % of the weight on the
-    # knees.  A first search (peak torque use) chose shoulder pitch -1.2, elbow 0.26, hip pitch
-    # 0.8, torso pitch 0.2.  In that posture a knee sank 20 mm as it swung forward and a hand
-    # rose 55 mm (``experiments/limb_arcs.py``: lowest point at -0.25/0/+0.25 rad along the
-    # swing): knees dragged through the end of swing (35-42 % of their load carried in swing)
-    # and landed early, hands landed late, so diagonal limbs touched down ~0.3 cycle apart
-    # and the crawl stayed at 0.06 m/s.  The posture below was searched together with the
-    # crawl parameters (``behaviors.crawl.CrawlParams``: 4 seeds on the flat, touch faults,
-    # slope, push, turns); its knee arc is level (+16/+2/+4 mm) and the hand rises 33 mm.
-    "all_fours": {
-        "torso_pitch": 0.245,
-        **{f"{s}_shoulder_pitch": -0.922 for s in "lr"},
-        **{f"{s}_shoulder_roll": 0.505 for s in "lr"},
-        **{f"{s}_shoulder_yaw": 0.26 for s in "lr"},
-        **{f"{s}_elbow": 0.46 for s in "lr"},
-        **{f"{s}_hip_pitch": 1.124 for s in "lr"},
-        **{f"{s}_hip_roll": 0.417 for s in "lr"},
-        **{f"{s}_hip_yaw": 0.0 for s in "lr"},
-        **{f"{s}_knee": -2.0 for s in "lr"},
-        "neck_pitch": 0.35,  # the original 0.4 is beyond this model's 0.384 rad limit
-    },
-    # seated on the floor, legs forward and apart, trunk leaning forward onto the hips
-    "sitting": {
-        "torso_pitch": 0.3,
-        **{f"{s}_hip_pitch": 1.45 for s in "lr"},
-        **{f"{s}_hip_roll": 0.35 for s in "lr"},
-        **{f"{s}_knee": -0.3 for s in "lr"},
-        **{f"{s}_shoulder_pitch": -0.3 for s in "lr"},
-        **{f"{s}_shoulder_roll": 0.4 for s in "lr"},
-        **{f"{s}_elbow": 0.5 for s in "lr"},
-    },
-}
-"""Named postures (rad); joints not named stay at 0 (clipped into their limits)."""
+PostureLike = str | Mapping[str, float]
+"""A posture: a name of :data:`POSTURES`, or joint angles (rad) by joint name."""
+
+
+def _read_postures() -> Mapping[str, Mapping[str, float]]:
+    found = load("postures")["values"]
+    out = {}
+    for name, joints in found.items():
+        unknown = [j for j in joints if j not in JOINT_NAMES]
+        if unknown:
+            raise ValueError(f"postures.yaml: {name}: unknown joint names {unknown}")
+        out[name] = MappingProxyType({j: float(v) for j, v in joints.items()})
+    return MappingProxyType(out)
+
+
+POSTURES: Mapping[str, Mapping[str, float]] = _read_postures()
+"""Named postures (rad), read-only, from the package's ``data/postures.yaml`` (its provenance
+block says where each came from); joints not named stay at 0 (clipped into their limits).
+To use another posture, pass its joint mapping where a posture is taken
+(:func:`posture_vector`, ``SimRobot(posture_joints=...)``, ``Crawler(posture=...)``)."""
 
 
 @dataclass(frozen=True)
@@ -136,12 +128,28 @@ def urdf_joint_limits(model: str = "iCubGazeboV2_5") -> JointLimits:
     return JointLimits(lower=arr[:, 0], upper=arr[:, 1], velocity=vel, effort=arr[:, 3])
 
 
-def posture_vector(name: str, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
-    """A named posture as a full joint vector (JOINT_NAMES order), clipped into the limits."""
-    if name not in POSTURES:
-        raise ValueError(f"posture: unknown posture {name!r} (known: {', '.join(POSTURES)})")
+def posture_angles(posture: PostureLike) -> Mapping[str, float]:
+    """The joint angles (rad, by joint name) of a posture given by name or as a mapping;
+    an unknown name or joint raises ValueError."""
+    if isinstance(posture, str):
+        if posture not in POSTURES:
+            known = ", ".join(POSTURES)
+            raise ValueError(f"posture: unknown posture {posture!r} (known: {known})")
+        return POSTURES[posture]
+    unknown = [j for j in posture if j not in JOINT_NAMES]
+    if unknown:
+        raise ValueError(f"posture: unknown joint names {unknown}")
+    for joint, value in posture.items():
+        if not isinstance(value, int | float) or not math.isfinite(value):
+            raise ValueError(f"posture: {joint}: expected a finite angle (rad), got {value!r}")
+    return MappingProxyType({j: float(v) for j, v in posture.items()})
+
+
+def posture_vector(posture: PostureLike, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
+    """A posture (a name of :data:`POSTURES` or a joint mapping) as a full joint vector
+    (JOINT_NAMES order), clipped into the limits."""
     q = np.zeros(len(JOINT_NAMES))
-    for joint, value in POSTURES[name].items():
+    for joint, value in posture_angles(posture).items():
         q[JOINT_NAMES.index(joint)] = value
     return np.clip(q, lower, upper)
 

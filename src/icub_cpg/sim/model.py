@@ -87,6 +87,7 @@ import os
 import re
 import time
 import xml.etree.ElementTree as ET
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -150,7 +151,7 @@ crawler uses them, with the kinematics and the base orientation, to estimate the
 crawls on."""
 
 # The all-fours posture the robot is placed in (rad); within the URDF limits.
-ALL_FOURS_POSTURE: dict[str, float] = dict(POSTURES["all_fours"])
+ALL_FOURS_POSTURE: Mapping[str, float] = POSTURES["all_fours"]  # read-only
 # The pads are fixed to the body: they are placed once, on the faces that point down in the
 # 2010 crawling code's all-fours posture, whatever posture the robot is later put in.
 PAD_REFERENCE_POSTURE: dict[str, float] = {

@@ -8,13 +8,13 @@ layer, never by behaviours.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 
 import mujoco
 import numpy as np
 
-from icub_cpg.robot.icub import JOINT_NAMES, LIMBS, urdf_joint_limits
+from icub_cpg.robot.icub import JOINT_NAMES, LIMBS, posture_angles, urdf_joint_limits
 from icub_cpg.robot.protocol import CameraInfo, DrumInfo, Hit, Reading
 from icub_cpg.sim.model import GROUND_POINTS, ModelInfo, TouchReader, pad_mode
 from icub_cpg.sim.worlds import DrumStand, Flat, World, build_world, initial_state
@@ -118,7 +118,11 @@ class SimKinematics:
 
 
 class SimRobot:
-    """The simulated iCub in a MuJoCo world (a :class:`Robot`)."""
+    """The simulated iCub in a MuJoCo world (a :class:`Robot`).
+
+    ``posture`` names the start posture's placement (``all_fours`` or ``sitting``);
+    ``posture_joints`` (rad, by joint name) places other joint angles that way instead of
+    ``POSTURES[posture]``."""
 
     def __init__(
         self,
@@ -128,6 +132,7 @@ class SimRobot:
         noise: float = 0.01,
         timestep: float | None = None,
         posture: str = "all_fours",
+        posture_joints: Mapping[str, float] | None = None,
     ) -> None:
         self.world = world if world is not None else Flat()
         self.model_name = model
@@ -137,7 +142,8 @@ class SimRobot:
                 raise ValueError(f"timestep: expected a value in (0, 0.002] s, got {timestep!r}")
             self.model.opt.timestep = timestep
         self.info = ModelInfo.from_model(self.model)
-        self.data = initial_state(self.model, self.world, posture=posture)
+        joints = None if posture_joints is None else posture_angles(posture_joints)
+        self.data = initial_state(self.model, self.world, posture=posture, joints=joints)
         self.rng = np.random.default_rng(seed)
         if noise > 0:  # a seeded small perturbation of the start posture (seeds differ)
             q = self.data.qpos[self.info.qpos_adr] + self.rng.normal(0.0, noise, len(JOINT_NAMES))

@@ -73,13 +73,14 @@ import hashlib
 import math
 import os
 import time
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import mujoco
 import numpy as np
 
+from icub_cpg.robot.icub import POSTURES
 from icub_cpg.sim import model as _m
 
 __all__ = [
@@ -566,15 +567,20 @@ def _robot_geoms(model) -> list[int]:
 
 
 def initial_state(
-    model: mujoco.MjModel, world: World, settle: float = 0.0, posture: str = "all_fours"
+    model: mujoco.MjModel,
+    world: World,
+    settle: float = 0.0,
+    posture: str = "all_fours",
+    joints: Mapping[str, float] | None = None,
 ) -> mujoco.MjData:
     """MjData with the robot placed for ``world`` (position targets = posture).
 
-    Flat/Slope: ``ALL_FOURS_POSTURE``; the trunk is pitched so that the hand pads and the knee
-    pads lie in one plane (all four touch at once), rotated onto the slope, and the robot is
+    Flat/Slope: ``POSTURES["all_fours"]``; the trunk is pitched so that the hand pads and the
+    knee pads lie in one plane (all four touch at once), rotated onto the slope, and the robot is
     set 2 mm above the floor along its normal, then simulated ``REST_S`` s with its posture
     held so that it starts at rest (time reset to 0).  ``posture="sitting"`` (flat floor
     only): upright, facing +x, seated 2 mm above the floor.  DrumStand: ``DRUM_START``.
+    ``joints``: the joint angles (rad, by name) to place instead of ``POSTURES[posture]``.
     """
     data = mujoco.MjData(model)
     if posture not in ("all_fours", "sitting"):
@@ -584,10 +590,10 @@ def initial_state(
     elif posture == "sitting":
         if not isinstance(world, Flat):
             raise ValueError("posture: sitting is placed on the flat floor only")
-        _place_sitting(model, data)
+        _place_sitting(model, data, POSTURES["sitting"] if joints is None else joints)
     elif isinstance(world, (Flat, Slope)):
         degrees = world.degrees if isinstance(world, Slope) else 0.0
-        _place_all_fours(model, data, degrees)
+        _place_all_fours(model, data, degrees, POSTURES["all_fours"] if joints is None else joints)
     else:
         raise TypeError(f"unknown world {world!r}")
     for i in range(model.nu):
@@ -605,11 +611,9 @@ def initial_state(
     return data
 
 
-def _place_sitting(model, data) -> None:
-    from icub_cpg.robot.icub import POSTURES
-
+def _place_sitting(model, data, joints: Mapping[str, float]) -> None:
     data.qpos[:] = model.qpos0
-    _set_posture_qpos(model, data, POSTURES["sitting"])
+    _set_posture_qpos(model, data, joints)
     data.qpos[3:7] = (0.0, 0.0, 0.0, 1.0)  # root x backward -> facing world +x, upright
     data.qpos[0:3] = 0.0
     mujoco.mj_kinematics(model, data)
@@ -617,9 +621,9 @@ def _place_sitting(model, data) -> None:
     data.qpos[2] = -dist + 0.002
 
 
-def _place_all_fours(model, data, degrees: float) -> None:
+def _place_all_fours(model, data, degrees: float, joints: Mapping[str, float]) -> None:
     data.qpos[:] = model.qpos0
-    _set_posture_qpos(model, data, _m.ALL_FOURS_POSTURE)
+    _set_posture_qpos(model, data, joints)
     up = np.array([0.0, 0.0, 1.0])
 
     def segment_geoms(bodies):  # every colliding geom of the hands (or shins), pads included
