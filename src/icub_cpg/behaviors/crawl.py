@@ -107,8 +107,8 @@ NOT_SLAVED = -1
 """``slave_to`` of a DoF that follows no oscillator (Eq 15 off)."""
 _INCLINE_DEAD = math.radians(INCLINE_DEAD_DEG)  # level ground up to here (level_max_stop_s)
 SHOULDER_RATIO = 0.64
-"""Shoulder/hip amplitude ratio used when the robot gives no kinematics (else the coherence
-rule computes it)."""
+"""Shoulder/hip amplitude ratio used when the robot gives no kinematics; with kinematics the
+coherence rule computes it (0.78 for the default posture on iCubGazeboV2_5)."""
 RAMP_FLOOR = 0.05
 """Smallest share of the step amplitude during the start-up ramp: the rhythms stay on."""
 MIN_AMPLITUDE = 1e-4
