@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from icub_cpg.robot.icub import (
     CRAWL_DOFS,
@@ -95,3 +97,22 @@ def test_the_postures_come_from_the_data_file() -> None:
 
     values = load("postures")["values"]
     assert {k: dict(v) for k, v in POSTURES.items()} == values
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    st.dictionaries(
+        st.one_of(st.sampled_from(JOINT_NAMES), st.text(max_size=12)),
+        st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.text(max_size=3)),
+        max_size=5,
+    )
+)
+def test_a_joint_mapping_is_taken_whole_or_refused_naming_posture(joints: dict) -> None:
+    ok = all(j in JOINT_NAMES for j in joints) and all(
+        isinstance(v, float) and np.isfinite(v) for v in joints.values()
+    )
+    if ok:
+        assert dict(posture_angles(joints)) == joints
+        return
+    with pytest.raises(ValueError, match=r"^posture: "):
+        posture_angles(joints)
