@@ -87,17 +87,16 @@ def run_job(job: tuple[dict[str, Any], dict[str, float], tuple, str]) -> dict[st
     kw, joints, (seed, duration, fault, slope, push, extra), pads = job
     from icub_cpg.analysis.gait import diagonal_gaps
     from icub_cpg.behaviors.crawl import CrawlParams
-    from icub_cpg.robot import icub
+    from icub_cpg.robot.icub import POSTURES
     from icub_cpg.runs.crawl import crawl_once, summary
-    from icub_cpg.sim import model as sim_model
     from icub_cpg.sim.worlds import Flat, Slope
 
-    icub.POSTURES["all_fours"].update(joints)  # placement and controller both use it
-    sim_model.ALL_FOURS_POSTURE.update(joints)
+    posture = {**POSTURES["all_fours"], **joints}  # placement and controller both use it
     try:
         rec, _ = crawl_once(CrawlParams(**{**kw, **extra}), duration,
                             world=Slope(slope) if slope else Flat(), seed=seed,
-                            touch_fault=fault, push_ns=push, pads=pads)  # fmt: skip
+                            touch_fault=fault, push_ns=push, pads=pads,
+                            posture=posture)  # fmt: skip
     except ValueError as exc:  # e.g. no trunk pitch puts hands and knees on the floor
         return {"error": str(exc)}
     s = summary(rec)

@@ -53,6 +53,7 @@ def crawl_once(
     video: Path | None = None,
     progress: str | None = None,
     changes: ParamChanges = (),
+    posture: Mapping[str, float] | None = None,
 ) -> tuple[Episode, Crawler]:
     """Crawl in simulation for ``duration`` s (or until the robot falls, :data:`CRAWL_FALL`);
     returns the episode and the crawler (its oscillator log).
@@ -62,14 +63,16 @@ def crawl_once(
     lateral impulse (N s, world +y) at mid-run; ``touch_fault``: a limb whose pad reads no
     contact; ``video``: an MP4 to record (a warning on stderr when no renderer works);
     ``changes``: see :data:`ParamChanges`, each checked before the run starts (a time outside
-    the run or a bad value raises ValueError naming ``changes`` or the field)."""
+    the run or a bad value raises ValueError naming ``changes`` or the field); ``posture``:
+    all-fours joint angles (rad, by name) to place the robot in and crawl about, instead of
+    ``POSTURES["all_fours"]``."""
     pending = sorted(changes, key=lambda c: c[0])
-    crawler = Crawler(params)
+    crawler = Crawler(params, posture="all_fours" if posture is None else posture)
     for t_change, kw in pending:  # refused before the run, not in the middle of it
         if not math.isfinite(t_change) or not 0.0 <= t_change <= duration:
             raise ValueError(f"changes: time {t_change!r} is not within the run (0-{duration} s)")
         crawler.with_changes(**kw)
-    robot = SimRobot(world=world, model=model, pads=pads, seed=seed)
+    robot = SimRobot(world=world, model=model, pads=pads, seed=seed, posture_joints=posture)
     if touch_fault:
         robot.fail_touch([touch_fault])
     if push_ns:

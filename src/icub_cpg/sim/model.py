@@ -73,6 +73,7 @@ import os
 import re
 import time
 import xml.etree.ElementTree as ET
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -120,7 +121,7 @@ FLOOR_FRICTION = (1.0, 0.005, 0.0001)
 DISTAL_BODIES: tuple[str, ...] = ("l_hand", "r_hand", "l_lower_leg", "r_lower_leg")
 """The segment whose ground reaction is each limb's touch reading (LIMBS order)."""
 # The all-fours posture the robot is placed in (rad); within the URDF limits.
-ALL_FOURS_POSTURE: dict[str, float] = dict(POSTURES["all_fours"])
+ALL_FOURS_POSTURE: Mapping[str, float] = POSTURES["all_fours"]  # read-only
 
 
 # (kp [N m/rad], kv [N m s/rad], armature [kg m^2]): assumed, stiff but below saturation for

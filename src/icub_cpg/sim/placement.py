@@ -10,6 +10,7 @@ lie in one plane (all four touch at once), rotated onto the slope, and the robot
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 
 import mujoco
 import numpy as np
@@ -58,12 +59,15 @@ def robot_geoms(model: mujoco.MjModel) -> list[int]:
             model.body("root_link").id]  # fmt: skip
 
 
-def place_sitting(model: mujoco.MjModel, data: mujoco.MjData) -> None:
-    """Set ``data.qpos`` to the sitting posture, upright, on the flat floor."""
+def place_sitting(
+    model: mujoco.MjModel, data: mujoco.MjData, joints: Mapping[str, float] | None = None
+) -> None:
+    """Set ``data.qpos`` to the sitting posture (or ``joints``, rad by name), upright, on the
+    flat floor."""
     from icub_cpg.robot.icub import POSTURES
 
     data.qpos[:] = model.qpos0
-    set_joints(model, data, POSTURES["sitting"])
+    set_joints(model, data, POSTURES["sitting"] if joints is None else joints)
     data.qpos[3:7] = UPRIGHT_FACING_X
     data.qpos[0:3] = 0.0
     mujoco.mj_kinematics(model, data)
@@ -71,11 +75,16 @@ def place_sitting(model: mujoco.MjModel, data: mujoco.MjData) -> None:
     data.qpos[2] = -dist + CLEARANCE
 
 
-def place_all_fours(model: mujoco.MjModel, data: mujoco.MjData, degrees: float) -> None:
-    """Set ``data.qpos`` to all fours, hands and knees level, on the floor tilted by
-    ``degrees``; ``ValueError`` if no trunk pitch levels them."""
+def place_all_fours(
+    model: mujoco.MjModel,
+    data: mujoco.MjData,
+    degrees: float,
+    joints: Mapping[str, float] | None = None,
+) -> None:
+    """Set ``data.qpos`` to all fours (or ``joints``, rad by name), hands and knees level, on
+    the floor tilted by ``degrees``; ``ValueError`` if no trunk pitch levels them."""
     data.qpos[:] = model.qpos0
-    set_joints(model, data, ALL_FOURS_POSTURE)
+    set_joints(model, data, ALL_FOURS_POSTURE if joints is None else joints)
 
     def segment_geoms(bodies):  # every colliding geom of the hands (or shins), pads included
         ids = {model.body(b).id for b in bodies}

@@ -8,13 +8,13 @@ layer, never by behaviours.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 
 import mujoco
 import numpy as np
 
-from icub_cpg.robot.icub import JOINT_NAMES, LIMBS, urdf_joint_limits
+from icub_cpg.robot.icub import JOINT_NAMES, LIMBS, posture_angles, urdf_joint_limits
 from icub_cpg.robot.protocol import CameraInfo, DrumInfo, Hit, Reading
 from icub_cpg.sim.drums import PEDAL_SIZE, marker_offset, marker_size, move_drum
 from icub_cpg.sim.floor import floor_normal
@@ -126,8 +126,10 @@ class SimRobot:
     ``world``: a ``sim.worlds`` world (default ``Flat()``); ``model``: an ``icub-models`` robot
     name; ``seed``: of the start-posture perturbation, ``noise`` its standard deviation [rad];
     ``timestep``: physics step in (0, ``MAX_TIMESTEP``] s (default the model's 2 ms);
-    ``posture``: ``all_fours`` or ``sitting``; ``pads``: the touch pad build, ``legacy`` (the
-    default) or ``facing`` (``sim.pads``).
+    ``posture``: the start posture's placement, ``all_fours`` or ``sitting``;
+    ``posture_joints`` (rad, by joint name) places other joint angles that way instead of
+    ``POSTURES[posture]``; ``pads``: the touch pad build, ``legacy`` (the default) or
+    ``facing`` (``sim.pads``).
     """
 
     MAX_TIMESTEP = TIMESTEP
@@ -142,6 +144,7 @@ class SimRobot:
         timestep: float | None = None,
         posture: str = "all_fours",
         pads: str = "legacy",
+        posture_joints: Mapping[str, float] | None = None,
     ) -> None:
         self.world = world if world is not None else Flat()
         self.model_name = model
@@ -154,7 +157,8 @@ class SimRobot:
                 )
             self.model.opt.timestep = timestep
         self.info = ModelInfo.from_model(self.model)
-        self.data = initial_state(self.model, self.world, posture=posture)
+        joints = None if posture_joints is None else posture_angles(posture_joints)
+        self.data = initial_state(self.model, self.world, posture=posture, joints=joints)
         self.rng = np.random.default_rng(seed)
         if noise > 0:  # a seeded small perturbation of the start posture (seeds differ)
             q = self.data.qpos[self.info.qpos_adr] + self.rng.normal(0.0, noise, len(JOINT_NAMES))

@@ -44,6 +44,7 @@ import hashlib
 import math
 import os
 import time
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -302,7 +303,11 @@ def build_world(
 
 # ----------------------------------------------------------------------------- initial state
 def initial_state(
-    model: mujoco.MjModel, world: World, settle: float = 0.0, posture: str = "all_fours"
+    model: mujoco.MjModel,
+    world: World,
+    settle: float = 0.0,
+    posture: str = "all_fours",
+    joints: Mapping[str, float] | None = None,
 ) -> mujoco.MjData:
     """MjData with the robot placed for ``world`` (position targets = posture).
 
@@ -310,6 +315,7 @@ def initial_state(
     ``REST_S`` s with its posture held so that it starts at rest (time reset to 0), then
     ``settle`` s more.  ``posture="sitting"`` (flat floor only): upright, facing +x, seated on
     the floor.  DrumStand: ``DRUM_START``.
+    ``joints``: the joint angles (rad, by name) to place instead of ``POSTURES[posture]``.
     """
     data = mujoco.MjData(model)
     if posture not in ("all_fours", "sitting"):
@@ -319,10 +325,10 @@ def initial_state(
     elif posture == "sitting":
         if not isinstance(world, Flat):
             raise ValueError("posture: sitting is placed on the flat floor only")
-        place_sitting(model, data)
+        place_sitting(model, data, joints)
     elif isinstance(world, (Flat, Slope)):
         degrees = world.degrees if isinstance(world, Slope) else 0.0
-        place_all_fours(model, data, degrees)
+        place_all_fours(model, data, degrees, joints)
     else:
         raise TypeError(f"unknown world {world!r}")
     for i in range(model.nu):
