@@ -54,97 +54,22 @@ from typing import Any
 import numpy as np
 
 from icub_cpg.cpg import kernel as K
+from icub_cpg.cpg.parameters import (
+    DEFAULTS,
+    DERIVED_FROM,
+    MAX_SUBSTEP,
+    MU_OFF,
+    PARAMETER_SET,
+    PARAMETERS,
+    ROW,
+    SEED,
+    STATE_NAMES,
+    STATE_ROW,
+    check_bounds,
+    finite_array,
+)
 
-MU_OFF = -1.0
-"""A value of ``mu`` that switches a rhythm off; ``x`` then joins ``y`` at rate ``a |mu|``."""
-
-DEFAULTS: dict[str, float] = {
-    "mu": MU_OFF,
-    "goal": 0.0,
-    "omega_swing": 2.0 * math.pi * 0.5,
-    "omega_stance": 2.0 * math.pi * 0.5,
-    "a": 50.0,
-    "b": 5.0,
-    "p": 4.0,
-    "d": 0.5,
-    "f": 100.0,
-    "F": 200.0,
-    "slave_to": -1.0,
-    "slave_gain": 0.0,
-    "clock_coupling": 0.0,
-    "clock_phase": 0.0,
-    "alpha_x": 1000.0,
-    "alpha_y": 1000.0,
-    "freeze_min_steps": 10.0,
-    "freeze_max_steps": 1e9,
-}
-
-_ROW = {
-    "mu": K.MU,
-    "goal": K.G0,
-    "omega_swing": K.OSW,
-    "omega_stance": K.OST,
-    "a": K.A_,
-    "b": K.B_,
-    "p": K.P_,
-    "d": K.D_,
-    "f": K.FSW,
-    "F": K.FFB,
-    "slave_to": K.SLAVE,
-    "slave_gain": K.SW,
-    "clock_coupling": K.KC,
-    "alpha_x": K.AX,
-    "alpha_y": K.AY,
-    "freeze_min_steps": K.FMIN,
-    "freeze_max_steps": K.FMAX,
-}
-
-# name -> (lower bound, lower bound inclusive?)
-_BOUNDS: dict[str, tuple[float, bool]] = {
-    "omega": (0.0, True),
-    "omega_swing": (0.0, True),
-    "omega_stance": (0.0, True),
-    "a": (0.0, False),
-    "b": (0.0, False),
-    "p": (0.0, False),
-    "d": (0.0, False),
-    "f": (0.0, True),
-    "F": (0.0, True),
-    "alpha_x": (0.0, True),
-    "alpha_y": (0.0, True),
-    "freeze_min_steps": (1.0, True),
-    "freeze_max_steps": (1.0, True),
-    "clock_omega": (0.0, True),
-    "clock_a": (0.0, False),
-}
-
-_DERIVED_FROM = frozenset({"mu", "b", "p", "d"})
-"""Parameters whose derived kernel rows (``_derive``) must be recomputed when they change."""
-
-PARAMETERS = (*_ROW, "omega", "clock_phase", "clock_omega", "clock_a", "coupling", "coupling_phase")
-"""Every name :meth:`MotorPrimitives.set` accepts."""
-_PARAMETER_SET = frozenset(PARAMETERS)
-
-STATE_NAMES = ("x", "z", "y", "v", "h")
-_STATE_ROW = {"x": K.X, "z": K.Z, "y": K.Y, "v": K.V, "h": K.H}
-
-SEED = 0.1
-"""Relative size of the z seed that starts a rhythm switched on from rest."""
-
-MAX_SUBSTEP = 1e-3
-"""Longest internal integration step (s); a longer ``dt`` is split into equal substeps."""
-
-
-def _finite_array(name: str, value: Any) -> np.ndarray:
-    try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(
-            f"{name}: expected a number or an array of numbers, got {value!r}"
-        ) from None
-    if not np.isfinite(arr).all():
-        raise ValueError(f"{name}: values must be finite (got NaN or infinity)")
-    return arr
+__all__ = ["DEFAULTS", "MU_OFF", "PARAMETERS", "STATE_NAMES", "MotorPrimitives"]
 
 
 class MotorPrimitives:
@@ -169,7 +94,7 @@ class MotorPrimitives:
             isinstance(batch, bool) or not isinstance(batch, int | np.integer) or batch < 1
         ):
             raise ValueError(f"batch: expected a positive integer or None, got {batch!r}")
-        dt_arr = _finite_array("dt", dt)
+        dt_arr = finite_array("dt", dt)
         if dt_arr.shape != () or float(dt_arr) <= 0.0:
             raise ValueError(f"dt: expected a positive finite number, got {dt!r}")
         self.n = int(n)
@@ -194,8 +119,8 @@ class MotorPrimitives:
         self._coupling_phase = np.zeros((self.n, self.n))
         self._phase = np.zeros((B, self.n))
         for name, value in DEFAULTS.items():
-            if name in _ROW:
-                self._P[:, _ROW[name], :] = value
+            if name in ROW:
+                self._P[:, ROW[name], :] = value
         self._P[:, K.CPC, :] = 1.0
         self._derive()
         self._kernel = K.step_parallel if B >= 64 else K.step_serial
@@ -209,7 +134,7 @@ class MotorPrimitives:
 
     # ------------------------------------------------------------------ parameters
     def _broadcast(self, name: str, value: Any) -> np.ndarray:
-        arr = _finite_array(name, value)
+        arr = finite_array(name, value)
         shape = (self.batch, self.n)
         if arr.shape == (self.n,) and not self.batched:
             return arr[None, :]  # the (1, n) view: same as broadcasting, but cheaper
@@ -223,24 +148,15 @@ class MotorPrimitives:
             )
         return np.broadcast_to(arr, shape)
 
-    def _check_bounds(self, name: str, arr: np.ndarray) -> None:
-        if name not in _BOUNDS:
-            return
-        lo, inclusive = _BOUNDS[name]
-        bad = arr < lo if inclusive else arr <= lo
-        if np.any(bad):
-            rel = ">=" if inclusive else ">"
-            raise ValueError(f"{name}: must be {rel} {lo:g}, got {np.min(arr):g}")
-
     def _per_network(self, name: str, value: Any) -> np.ndarray:
-        arr = _finite_array(name, value)
+        arr = finite_array(name, value)
         allowed = [()] + ([(self.batch,)] if self.batched else [])
         if arr.shape not in allowed:
             raise ValueError(f"{name}: expected a scalar per network, got shape {arr.shape}")
         return np.broadcast_to(arr, (self.batch,))
 
     def _square(self, name: str, value: Any) -> np.ndarray:
-        arr = _finite_array(name, value)
+        arr = finite_array(name, value)
         if arr.shape != (self.n, self.n):
             raise ValueError(f"{name}: expected shape ({self.n}, {self.n}), got {arr.shape}")
         return arr
@@ -261,8 +177,8 @@ class MotorPrimitives:
         before anything is changed: a bad value raises ``ValueError`` naming the parameter
         and leaves the network as it was.
         """
-        if not _PARAMETER_SET.issuperset(params):
-            unknown = sorted(set(params) - _PARAMETER_SET)
+        if not PARAMETER_SET.issuperset(params):
+            unknown = sorted(set(params) - PARAMETER_SET)
             raise ValueError(
                 f"{unknown[0]}: unknown parameter (known: {', '.join(sorted(PARAMETERS))})"
             )
@@ -275,7 +191,7 @@ class MotorPrimitives:
                 arr = self._per_network(name, value)
             else:
                 arr = self._broadcast(name, value)
-            self._check_bounds(name, arr)
+            check_bounds(name, arr)
             if name == "slave_to":
                 if np.any(arr != np.round(arr)) or np.any(arr < -1) or np.any(arr >= self.n):
                     raise ValueError(f"slave_to: expected DoF indices in [0, {self.n}) or -1")
@@ -315,8 +231,8 @@ class MotorPrimitives:
             elif name == "clock_a":
                 self._CL[:, K.CA] = arr
             else:
-                self._P[:, _ROW[name], :] = arr
-        if not _DERIVED_FROM.isdisjoint(staged):
+                self._P[:, ROW[name], :] = arr
+        if not DERIVED_FROM.isdisjoint(staged):
             self._derive(staged)
 
     _DOF_PARAMS = frozenset({"mu", "goal", "slave_gain"})
@@ -392,7 +308,7 @@ class MotorPrimitives:
         start &= r2 < (SEED**2) * mu_new
         S[:, K.Z, :][start] = SEED * np.sqrt(mu_new[start])
 
-    def _derive(self, changed: Any = _DERIVED_FROM) -> None:
+    def _derive(self, changed: Any = DERIVED_FROM) -> None:
         """Recompute the kernel rows derived from the parameters in ``changed``."""
         P = self._P
         if "mu" in changed:
@@ -420,8 +336,8 @@ class MotorPrimitives:
             return self._coupling.copy()
         elif name == "coupling_phase":
             return self._coupling_phase.copy()
-        elif name in _ROW:
-            out = self._P[:, _ROW[name], :].copy()
+        elif name in ROW:
+            out = self._P[:, ROW[name], :].copy()
         else:
             raise ValueError(f"{name}: unknown parameter")
         return out if self.batched else out[0]
@@ -431,8 +347,8 @@ class MotorPrimitives:
     def state(self) -> dict[str, np.ndarray]:
         """Views of ``x, z, y, v, h``: writing into them sets the state."""
         if self.batched:
-            return {k: self._S[:, r, :] for k, r in _STATE_ROW.items()}
-        return {k: self._S[0, r, :] for k, r in _STATE_ROW.items()}
+            return {k: self._S[:, r, :] for k, r in STATE_ROW.items()}
+        return {k: self._S[0, r, :] for k, r in STATE_ROW.items()}
 
     @property
     def clock(self) -> np.ndarray:
@@ -542,7 +458,7 @@ class MotorPrimitives:
 
         With a batch the shape is ``(steps, B, n)``.
         """
-        d = _finite_array("duration", duration)
+        d = finite_array("duration", duration)
         if d.shape != () or float(d) < 0.0:
             raise ValueError(f"duration: expected a non-negative number, got {duration!r}")
         steps = round(float(d) / self.dt)
