@@ -58,11 +58,13 @@ def run(
     if progress is not None and ticks > 0:
         from tqdm import tqdm
 
+        # counted in whole ticks (summed float steps overshoot the total), shown in sim s
         fmt = "{l_bar}{bar}| {n:.1f}/{total:.1f} sim s [{elapsed}]"
-        bar = tqdm(total=round(duration, 3), desc=progress, file=sys.stderr, mininterval=0.5,
-                   bar_format=fmt)  # fmt: skip
+        bar = tqdm(total=ticks, desc=progress, file=sys.stderr, mininterval=0.5,
+                   bar_format=fmt, unit_scale=control_dt)  # fmt: skip
     t_start = time.perf_counter()
     spent = 0.0
+    done = 0
     try:
         for k in range(ticks):
             t0 = time.perf_counter()
@@ -71,12 +73,14 @@ def run(
             robot.command(targets)
             robot.advance(control_dt)
             reading = robot.read()
-            if bar is not None and k % 10 == 9:
-                bar.update(10 * control_dt)
+            done = k + 1
+            if bar is not None and done % 10 == 0:
+                bar.update(10)
             if on_tick is not None and on_tick(reading):
                 break
     finally:
         if bar is not None:
+            bar.update(done - bar.n)  # the ticks since the last update
             bar.close()
         if timing is not None:
             timing["behavior_s"] = spent

@@ -13,6 +13,19 @@ from typing import Any
 
 import numpy as np
 
+from icub_cpg.cli.options import (
+    DEFAULT_MODEL,
+    UsageError,
+    add_seed,
+    hyphenated,
+    model,
+    model_help,
+    name,
+    number,
+    output_path,
+)
+from icub_cpg.cli.sim_commands import MAX_SLOPE_DEG
+
 FELL_BAND_M = (0.2, 0.6)
 """Root-link height band (m above the floor) of a robot still on all fours while crawling
 (it rests at 0.40 m); leaving it, the torso or head touching the floor, or the trunk turning
@@ -134,22 +147,27 @@ def summary(rec: CrawlRun) -> dict[str, Any]:
     }
 
 
+CRAWL_FLAGS = {"stance_s": "--stance-duration", "swing_s": "--swing-duration",
+               "step_amplitude": "--step-amplitude", "turn": "--turn"}  # fmt: skip
+"""``CrawlParams`` fields set by their own ``crawl`` option: field -> option."""
+
+
 def params_from_args(args: argparse.Namespace) -> Any:
+    """The ``CrawlParams`` the options ask for (a bad value: UsageError naming its option)."""
     from icub_cpg.behaviors.crawl import CrawlParams
 
     kw: dict[str, Any] = {"feedback": not args.no_feedback}
-    for flag, key in (("stance_duration", "stance_s"), ("swing_duration", "swing_s"),
-                      ("step_amplitude", "step_amplitude"), ("turn", "turn")):  # fmt: skip
-        v = getattr(args, flag)
+    for key, flag in CRAWL_FLAGS.items():
+        v = getattr(args, flag.removeprefix("--").replace("-", "_"))
         if v is not None:
             kw[key] = v
     try:
         return CrawlParams(**kw)
-    except ValueError as exc:
-        name = str(exc).split(":", 1)[0]
-        flag = {"stance_s": "--stance-duration", "swing_s": "--swing-duration",
-                "step_amplitude": "--step-amplitude", "turn": "--turn"}.get(name, name)  # fmt: skip
-        raise ValueError(f"{flag}:{str(exc).split(':', 1)[1]}") from None
+    except ValueError as exc:  # CrawlParams names the field first: "stance_s: expected ..."
+        name, _, why = str(exc).partition(":")
+        if name not in CRAWL_FLAGS:
+            raise  # not one of the options: a bug
+        raise UsageError(f"{CRAWL_FLAGS[name]}:{why}") from None
 
 
 CHANGE_NAMES = {"stance": "stance_s", "swing": "swing_s", "step": "step_amplitude",
@@ -161,7 +179,7 @@ def parse_changes(
     specs: Sequence[str], duration: float, params: Any
 ) -> list[tuple[float, dict[str, Any]]]:
     """``--change T:NAME=VALUE[,NAME=VALUE...]`` -> ``(t, {field: value})``, checked against
-    the parameters they would produce (bad input raises ValueError naming ``--change``)."""
+    the parameters they would produce (bad input raises UsageError naming ``--change``)."""
     from icub_cpg.behaviors.crawl import changed
 
     out: list[tuple[float, dict[str, Any]]] = []
@@ -173,7 +191,7 @@ def parse_changes(
         except ValueError:
             t = math.nan
         if not sep or not rest or not math.isfinite(t) or not 0.0 < t < duration:
-            raise ValueError(f"--change: expected T:NAME=VALUE with 0 < T < {duration:g} s "
+            raise UsageError(f"--change: expected T:NAME=VALUE with 0 < T < {duration:g} s "
                              f"(e.g. 10:stance=0.8), got {spec!r}")  # fmt: skip
         kw: dict[str, Any] = {}
         for item in rest.split(","):
@@ -191,31 +209,21 @@ def parse_changes(
                     kw[name] = float(value)
             except ValueError:
                 msg = f"--change: expected NAME=VALUE, got {item!r} in {spec!r}"
-                raise ValueError(msg) from None
+                raise UsageError(msg) from None
         try:
             current = changed(current, **kw)
-        except ValueError as exc:
-            raise ValueError(f"--change {spec!r}: {exc}") from None
+        except ValueError as exc:  # the field's own check, naming the field
+            raise UsageError(f"--change {spec!r}: {exc}") from None
         out.append((t, kw))
     return out
 
 
 def cmd_crawl(args: argparse.Namespace) -> dict[str, Any]:
-    from icub_cpg.robot.icub import LIMBS
+    """Run ``icub-cpg crawl``: its JSON result."""
     from icub_cpg.sim.worlds import Flat, Slope
 
-    if not 0 < args.duration <= 3600:
-        raise ValueError(f"--duration: expected 0 to 3600 s, got {args.duration!r}")
-    if args.touch_fault is not None and args.touch_fault not in LIMBS:
-        raise ValueError(
-            f"--touch-fault: expected one of {', '.join(LIMBS)}, got {args.touch_fault!r}"
-        )
-    if not math.isfinite(args.push) or abs(args.push) > 100:
-        raise ValueError(f"--push: expected an impulse within +-100 N s, got {args.push!r}")
     params = params_from_args(args)
     changes = parse_changes(args.change or [], args.duration, params)
-    from icub_cpg.cli.sim_commands import output_path
-
     video = output_path("--video", args.video, (".mp4",))
     plot = output_path("--plot", args.plot, (".png", ".pdf", ".svg"))
     log = output_path("--log", args.log, (".npz", ".csv"))
@@ -252,32 +260,48 @@ def write_log(path: Path, rec: CrawlRun, crawler: Any) -> None:
     np.savetxt(path, data, delimiter=",", header=",".join(cols), comments="", fmt="%.6g")
 
 
+MAX_PUSH_NS = 100.0
+"""Largest ``--push`` impulse (N s) either way."""
+
+
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``crawl`` command."""
     from icub_cpg.behaviors.crawl import CrawlParams
+    from icub_cpg.robot.icub import LIMBS
 
     d = CrawlParams()
     p = sub.add_parser("crawl", help="crawl on all fours with the closed-loop trot (seed Sec. 4)")
-    p.add_argument("--duration", type=float, default=20.0, help="simulated seconds (default 20)")
+    p.add_argument("--duration", type=number(0, 3600, "s", open_lo=True), default=20.0,
+                   help="simulated seconds, more than 0 to 3600 (default 20)")  # fmt: skip
     p.add_argument("--stance-duration", type=float,
-                   help=f"stance duration in s (default {d.stance_s:g})")  # fmt: skip
+                   help=f"stance duration in s, 0.2 to 5 (default {d.stance_s:g})")  # fmt: skip
     p.add_argument("--swing-duration", type=float,
-                   help=f"swing duration in s (default {d.swing_s:g})")  # fmt: skip
+                   help=f"swing duration in s, 0.15 to 2 (default {d.swing_s:g})")  # fmt: skip
     p.add_argument("--step-amplitude", type=float,
-                   help=f"hip pitch amplitude in rad (default {d.step_amplitude:g})")  # fmt: skip
-    p.add_argument("--turn", type=float, help="turning input in rad, positive turns left")
-    p.add_argument("--slope", type=float, default=0.0, help="floor slope in degrees (uphill > 0)")
+                   help=f"hip pitch amplitude in rad, 0 to 0.45 "
+                        f"(default {d.step_amplitude:g})")  # fmt: skip
+    p.add_argument("--turn", type=float,
+                   help=f"turning input in rad, -0.5 to 0.5, positive turns left "
+                        f"(default {d.turn:g})")  # fmt: skip
+    p.add_argument("--slope", type=number(-MAX_SLOPE_DEG, MAX_SLOPE_DEG, "deg"), default=0.0,
+                   help=f"floor slope in deg, -{MAX_SLOPE_DEG:g} to {MAX_SLOPE_DEG:g}, "
+                        "uphill > 0 (default 0)")  # fmt: skip
     p.add_argument("--no-feedback", action="store_true", help="open loop: no touch feedback")
-    p.add_argument("--model", default="iCubGazeboV2_5", help="icub-models robot name")
-    p.add_argument("--seed", type=int, default=0, help="start-posture noise seed")
-    p.add_argument("--push", type=float, default=0.0, help="lateral impulse at mid-run, N s")
-    p.add_argument("--touch-fault", metavar="LIMB", help="this limb's touch reads no contact")
+    p.add_argument("--model", type=model, default=DEFAULT_MODEL, help=model_help())
+    add_seed(p)
+    p.add_argument("--push", type=number(-MAX_PUSH_NS, MAX_PUSH_NS, "N s"), default=0.0,
+                   help=f"sideways impulse on the chest at mid-run, N s, -{MAX_PUSH_NS:g} to "
+                        f"{MAX_PUSH_NS:g}: positive pushes the robot to its left (world +y), "
+                        "negative to its right (default 0: none)")  # fmt: skip
+    p.add_argument("--touch-fault", metavar="LIMB", type=name(LIMBS),
+                   help=f"this limb's touch sensor reads no contact: {hyphenated(LIMBS)} "
+                        "(default: none)")  # fmt: skip
     p.add_argument("--change", action="append", metavar="T:NAME=VALUE",
                    help="change a parameter while crawling, T s after the start (repeatable; "
                         "NAME: stance, swing, step, turn or a CrawlParams field), "
                         "e.g. 10:stance=0.8")  # fmt: skip
-    p.add_argument("--video", help="write an MP4 of the run")
-    p.add_argument("--plot", help="write the gait figure (.png/.pdf/.svg)")
+    p.add_argument("--video", help="write an MP4 of the run (.mp4)")
+    p.add_argument("--plot", help="write the gait figure (.png, .pdf or .svg)")
     p.add_argument("--log", help="write the trajectories (.npz or .csv)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=cmd_crawl, emits=True)

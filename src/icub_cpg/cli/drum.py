@@ -7,6 +7,8 @@ import sys
 import time
 from typing import Any
 
+from icub_cpg.cli.options import UsageError, add_seed, number, output_path
+
 MOVE_DRUM = "tom"
 MOVE_BY = (0.0, -0.05, 0.0)
 """``--moving-drums``: the tom slides 5 cm sideways on the floor, towards the snare (world -y;
@@ -26,15 +28,16 @@ MOVE_TIME = 3.0
 def cmd_drum(args: argparse.Namespace) -> dict[str, Any]:
     from icub_cpg.behaviors.drum import DrumBehavior, evaluate
     from icub_cpg.behaviors.loop import CONTROL_DT, run
-    from icub_cpg.behaviors.score import load_score
-    from icub_cpg.cli.sim_commands import output_path, start_video, video_path
+    from icub_cpg.behaviors.score import ScoreError, load_score
+    from icub_cpg.cli.sim_commands import start_video, video_path
     from icub_cpg.robot.safety import SafeRobot
     from icub_cpg.sim.robot import SimRobot
     from icub_cpg.sim.worlds import DrumStand, HitDetector
 
-    score = load_score(args.score)
-    if not 0 < args.duration <= 600:
-        raise ValueError(f"--duration: expected 0 to 600 s, got {args.duration!r}")
+    try:
+        score = load_score(args.score)
+    except ScoreError as exc:  # names the file, line and field
+        raise UsageError(str(exc)) from None
     video = video_path(args.video)
     plot = output_path("--plot", args.plot, (".png", ".pdf", ".svg"))
     robot = SimRobot(DrumStand(), seed=args.seed)
@@ -58,6 +61,15 @@ def cmd_drum(args: argparse.Namespace) -> dict[str, Any]:
     if recording:
         print(f"wrote {robot.close()}", file=sys.stderr)
     result = evaluate(behavior.scheduled, robot.hit_log, args.duration)
+    warnings = list(behavior.messages)
+    if not result["scheduled"]:
+        warnings.append("run too short for timing figures: no beat was due within it "
+                        "(timing_error_ms and hit_rate are null)")  # fmt: skip
+        result["hit_rate"] = None
+    if result["missed"] == result["scheduled"]:
+        if result["scheduled"]:
+            warnings.append("no beat was hit: timing_error_ms is null")
+        result["timing_error_ms"] = dict.fromkeys(result["timing_error_ms"])
     result["dofs"] = len(behavior.dofs)
     result["realtime_factor"] = args.duration / wall
     result["max_target_step_rad"] = behavior.max_step
@@ -66,6 +78,7 @@ def cmd_drum(args: argparse.Namespace) -> dict[str, Any]:
     if args.moving_drums:
         result["moved_drum"] = {"drum": MOVE_DRUM, "by_m": list(MOVE_BY), "from_s": t_move,
                                 "to_s": t_move + MOVE_TIME}  # fmt: skip
+    result["warnings"] = warnings  # (left out of the JSON when empty)
     if plot is not None:
         from icub_cpg.analysis.drum_plots import fig5
 
@@ -77,13 +90,16 @@ def cmd_drum(args: argparse.Namespace) -> dict[str, Any]:
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``drum`` command."""
     p = sub.add_parser("drum", help="play a drum score on the drum stand (seed: Drumming)")
-    p.add_argument("--score", required=True, help="score file (YAML; watched while playing)")
-    p.add_argument("--duration", type=float, default=30.0, help="seconds to play (default 30)")
+    p.add_argument("--score", required=True,
+                   help="score file (YAML, e.g. examples/scores/basic.yaml; watched while "
+                        "playing: edits take effect at the next bar)")  # fmt: skip
+    p.add_argument("--duration", type=number(0, 600, "s", open_lo=True), default=30.0,
+                   help="simulated seconds to play, more than 0 to 600 (default 30)")  # fmt: skip
     p.add_argument("--moving-drums", action="store_true", help="slide the tom 5 cm mid-run")
     p.add_argument("--no-feedback", action="store_true", help="no contact feedback (Eqs 1-2)")
     p.add_argument("--no-vision", action="store_true", help="nominal drum positions, no eyes")
-    p.add_argument("--video", help="write an MP4 of the run")
-    p.add_argument("--plot", help="write the seed's Fig. 5 from this run (.png/.pdf/.svg)")
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--video", help="write an MP4 of the run (.mp4)")
+    p.add_argument("--plot", help="write the seed's Fig. 5 from this run (.png, .pdf or .svg)")
+    add_seed(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=cmd_drum, emits=True)

@@ -1,16 +1,24 @@
 """The ``icub-cpg`` command line.
 
-Every run command accepts ``--json`` and then prints exactly one JSON object on stdout
-(progress and logs go to stderr).  Bad input exits with status 2 and a one-line error.
+Every run command accepts ``--json`` and then prints exactly one strict JSON object on stdout
+(no NaN or infinity: a value that cannot be measured is null, and a ``warnings`` list, present
+only then, says why); progress and logs go to stderr.  Exit status: 0 done; 2 bad user input
+(one line on stderr naming the option or field), or no command given (the usage on stderr);
+130 interrupted by Ctrl-C (one line; a video being written is finished and kept); 1 an
+internal error, which is a bug (its traceback is printed).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import math
+import signal
 import sys
 from collections.abc import Sequence
 from typing import Any, NoReturn
+
+from icub_cpg.cli.options import UsageError, integer, output_path
 
 SIM_FIGURES: dict[str, tuple[str, str]] = {
     "infant-features": ("infant_features_figure", "running the speed sweep (20 simulated runs)"),
@@ -20,26 +28,46 @@ SIM_FIGURES: dict[str, tuple[str, str]] = {
 ``cli.crawl``, what is printed while it runs)."""
 
 
-class UsageError(Exception):
-    """Bad user input: reported on one line, exit status 2."""
+__all__ = ["UsageError", "build_parser", "main", "strict_json"]
 
 
 class _Parser(argparse.ArgumentParser):
     def error(self, message: str) -> NoReturn:
-        sys.stderr.write(f"{self.prog}: error: {message}\n")
+        # "argument --slope: expected ..." -> "--slope: expected ..."
+        sys.stderr.write(f"{self.prog}: error: {message.removeprefix('argument ')}\n")
         raise SystemExit(2)
 
 
-def _plain(obj: Any) -> Any:
-    """numpy scalars and arrays as plain Python values (for JSON)."""
-    if hasattr(obj, "tolist"):
-        return obj.tolist()
-    raise TypeError(f"not JSON serialisable: {type(obj).__name__}")
+def _plain(obj: Any, path: str, warnings: list[str]) -> Any:
+    """``obj`` as plain JSON values: numpy scalars and arrays to Python, tuples to lists, and a
+    NaN or infinity to None with a warning naming its key (``path``)."""
+    if hasattr(obj, "tolist") and not isinstance(obj, bool | int | str):
+        obj = obj.tolist()
+    if isinstance(obj, dict):
+        return {k: _plain(v, f"{path}.{k}" if path else str(k), warnings) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [_plain(v, f"{path}[{i}]", warnings) for i, v in enumerate(obj)]
+    if isinstance(obj, float) and not math.isfinite(obj):
+        warnings.append(f"{path}: not measured ({obj!r})")
+        return None
+    return obj
+
+
+def strict_json(result: dict[str, Any]) -> str:
+    """``result`` as one strict JSON object: every NaN or infinity left in it becomes null, and
+    ``warnings`` (kept from ``result`` and added to) names each; the key is left out when
+    nothing needed a warning."""
+    given = [str(w) for w in result.get("warnings") or ()]
+    found: list[str] = []
+    out = _plain({k: v for k, v in result.items() if k != "warnings"}, "", found)
+    if given or found:
+        out["warnings"] = given + found
+    return json.dumps(out, allow_nan=False)
 
 
 def _emit(result: dict[str, Any], as_json: bool) -> None:
     if as_json:
-        sys.stdout.write(json.dumps(result, default=_plain) + "\n")
+        sys.stdout.write(strict_json(result) + "\n")
         return
     for k, v in result.items():
         if isinstance(v, dict):
@@ -55,8 +83,6 @@ def cmd_figure(args: argparse.Namespace) -> int:
     known = (*FIGURES, *SIM_FIGURES)
     if args.name not in known:
         raise UsageError(f"NAME: unknown figure {args.name!r} (known: {', '.join(known)})")
-    from icub_cpg.cli.sim_commands import output_path
-
     out = output_path("--out", args.out, (".png", ".pdf", ".svg"))
     if args.name in SIM_FIGURES:
         from icub_cpg.cli import crawl
@@ -84,21 +110,41 @@ def cmd_bench(args: argparse.Namespace) -> int:
     return 0
 
 
+def _version() -> str:
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("icub-cpg")
+    except PackageNotFoundError:  # run from a source tree that is not installed
+        from icub_cpg import __version__
+
+        return __version__
+
+
 def build_parser() -> argparse.ArgumentParser:
+    """The parser of every ``icub-cpg`` command."""
     from icub_cpg.analysis.figures import FIGURES
 
-    p = _Parser(prog="icub-cpg", description="CPG control of the iCub (RobotCub D3.8).")
-    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    p = _Parser(
+        prog="icub-cpg",
+        description="CPG control of the iCub (RobotCub D3.8).",
+        epilog="Run 'icub-cpg COMMAND --help' for a command's options.  Exit status: 0 done, "
+        "2 bad input or no command, 130 interrupted (Ctrl-C), 1 an internal error (a bug).",
+    )
+    p.add_argument("--version", action="version", version=f"%(prog)s {_version()}")
+    sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
 
     f = sub.add_parser("figure", help="draw one of the seed's figures from real runs")
     f.add_argument("name", metavar="NAME", help=f"one of: {', '.join((*FIGURES, *SIM_FIGURES))}")
     f.add_argument("--out", required=True, help="output image (.png, .pdf or .svg)")
-    f.add_argument("--dpi", type=int, default=120)
+    f.add_argument("--dpi", type=integer(10, 1200), default=120,
+                   help="resolution, dots per inch, 10 to 1200 (default 120)")  # fmt: skip
     f.set_defaults(func=cmd_figure)
 
     b = sub.add_parser("bench", help="measure the speed of the CPG and the simulation")
     b.add_argument("--json", action="store_true", help="print one JSON object")
-    b.add_argument("--batch", type=int, default=1024, help="networks in the batch benchmark")
+    b.add_argument("--batch", type=integer(1, 1_000_000), default=1024,
+                   help="networks in the batch benchmark, 1 to 1000000 (default 1024)")  # fmt: skip
     b.set_defaults(func=cmd_bench)
 
     from icub_cpg.cli import crawl, drum, sim_commands
@@ -109,18 +155,44 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+def _finish_videos() -> list[str]:
+    """Finish any video still being written; what to say about each."""
+    render = sys.modules.get("icub_cpg.sim.render")  # (not imported: no video was started)
+    if render is None:
+        return []
+    return [f"kept {path} ({frames} frames)" for path, frames in render.finish_videos()]
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of the ``icub-cpg`` command."""
+    """Entry point of the ``icub-cpg`` command; returns the exit status."""
     parser = build_parser()
-    args = parser.parse_args(argv)
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:  # --help, --version (0) or a bad option (2, already reported)
+        return exc.code if isinstance(exc.code, int) else 2
+    except KeyboardInterrupt:
+        sys.stderr.write("icub-cpg: interrupted\n")
+        return 130
+    if args.command is None:
+        parser.print_help(sys.stderr)
+        return 2
     try:
         if getattr(args, "emits", False):  # a run command: one result object
             _emit(args.func(args), args.json)
             return 0
         return int(args.func(args))
-    except (UsageError, ValueError) as exc:
+    except UsageError as exc:
         sys.stderr.write(f"icub-cpg {args.command}: error: {exc}\n")
         return 2
+    except KeyboardInterrupt:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)  # a second Ctrl-C must not cut the video
+        kept = _finish_videos()
+        sys.stderr.write(f"icub-cpg {args.command}: interrupted{'; ' if kept else ''}"
+                         f"{', '.join(kept)}\n")  # fmt: skip
+        return 130
+    except BaseException:
+        _finish_videos()  # keep what was recorded before the failure
+        raise
 
 
 if __name__ == "__main__":

@@ -3,14 +3,33 @@
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import sys
 from pathlib import Path
 from typing import Any
 
+from icub_cpg.cli.options import (
+    DEFAULT_MODEL,
+    UsageError,
+    add_seed,
+    hyphenated,
+    model,
+    model_help,
+    name,
+    number,
+    output_path,
+)
+
+__all__ = ["output_path", "register", "start_video", "video_path", "world_from_name"]
+
+MAX_SLOPE_DEG = 20.0
+"""Steepest floor a command accepts (deg); the same bound as ``sim.worlds.MAX_SLOPE_DEG``."""
+
 
 def world_from_name(value: str) -> Any:
-    """``flat``, ``slope:DEG`` or ``drums`` -> a world options object."""
+    """``flat``, ``slope:DEG`` or ``drums`` -> a world options object (bad input: UsageError
+    naming WORLD)."""
     from icub_cpg.sim.worlds import DrumStand, Flat, Slope
 
     if value == "flat":
@@ -18,23 +37,16 @@ def world_from_name(value: str) -> Any:
     if value == "drums":
         return DrumStand()
     if value.startswith("slope:"):
+        text = value.split(":", 1)[1]
         try:
-            return Slope(float(value.split(":", 1)[1]))
-        except ValueError as exc:
-            raise ValueError(f"WORLD: {exc}") from None
-    raise ValueError(f"WORLD: expected flat, slope:DEG or drums, got {value!r}")
-
-
-def output_path(flag: str, value: str | None, suffixes: tuple[str, ...]) -> Path | None:
-    """Check an output file name (suffix, existing folder) before a long run starts."""
-    if value is None:
-        return None
-    path = Path(value)
-    if path.suffix.lower() not in suffixes:
-        raise ValueError(f"{flag}: expected a {' or '.join(suffixes)} file name, got {value!r}")
-    if path.parent != Path() and not path.parent.is_dir():
-        raise ValueError(f"{flag}: folder {str(path.parent)!r} does not exist")
-    return path
+            degrees = float(text)
+        except ValueError:
+            degrees = math.nan
+        if not math.isfinite(degrees) or abs(degrees) > MAX_SLOPE_DEG:
+            raise UsageError(f"WORLD: slope:DEG expects DEG from -{MAX_SLOPE_DEG:g} to "
+                             f"{MAX_SLOPE_DEG:g}, got {text!r}")  # fmt: skip
+        return Slope(degrees)
+    raise UsageError(f"WORLD: expected flat, slope:DEG or drums, got {value!r}")
 
 
 def video_path(value: str | None) -> Path | None:
@@ -59,14 +71,9 @@ def start_video(robot: Any, path: Path | None) -> bool:
 def cmd_pose(args: argparse.Namespace) -> dict[str, Any]:
     from icub_cpg.behaviors.loop import run
     from icub_cpg.behaviors.posture import PostureHold
-    from icub_cpg.robot.icub import POSTURES
     from icub_cpg.robot.safety import SafeRobot
     from icub_cpg.sim.robot import SimRobot
 
-    if args.name not in POSTURES:
-        raise ValueError(f"NAME: unknown posture {args.name!r} (known: {', '.join(POSTURES)})")
-    if not 0 < args.duration <= 600:
-        raise ValueError(f"--duration: expected 0 to 600 s, got {args.duration!r}")
     video = video_path(args.video)
     robot = SimRobot(model=args.model, posture=args.name, seed=args.seed)
     recording = start_video(robot, video)
@@ -105,17 +112,22 @@ def cmd_view(args: argparse.Namespace) -> int:
 
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``pose`` and ``view`` commands."""
+    from icub_cpg.robot.icub import POSTURES
+
     p = sub.add_parser("pose", help="place the robot in a named posture on the floor and hold it")
-    p.add_argument("name", metavar="NAME", help="all_fours or sitting")
-    p.add_argument("--duration", type=float, default=5.0, help="seconds to hold (default 5)")
-    p.add_argument("--model", default="iCubGazeboV2_5", help="icub-models robot name")
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--video", help="write an MP4 of the run")
+    p.add_argument("name", metavar="NAME", type=name(tuple(POSTURES)),
+                   help=f"posture: {hyphenated(POSTURES)} (underscores work too)")  # fmt: skip
+    p.add_argument("--duration", type=number(0, 600, "s", open_lo=True), default=5.0,
+                   help="simulated seconds to hold, more than 0 to 600 (default 5)")  # fmt: skip
+    p.add_argument("--model", type=model, default=DEFAULT_MODEL, help=model_help())
+    add_seed(p)
+    p.add_argument("--video", help="write an MP4 of the run (.mp4)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=cmd_pose, emits=True)
 
     v = sub.add_parser("view", help="open the MuJoCo viewer on a world (needs a display)")
     v.add_argument("world", metavar="WORLD", nargs="?", default="flat",
-                   help="flat (default), slope:DEG or drums")  # fmt: skip
-    v.add_argument("--model", default="iCubGazeboV2_5")
+                   help=f"flat (default), slope:DEG (DEG from -{MAX_SLOPE_DEG:g} to "
+                        f"{MAX_SLOPE_DEG:g}, uphill > 0) or drums")  # fmt: skip
+    v.add_argument("--model", type=model, default=DEFAULT_MODEL, help=model_help())
     v.set_defaults(func=cmd_view, emits=False)

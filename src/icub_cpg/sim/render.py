@@ -15,12 +15,23 @@ Rendering uses shadows and reflections off (llvmpipe on 2 cores: ~17 ms per 320x
 from __future__ import annotations
 
 import os
+import signal
+import threading
+import weakref
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 import mujoco
 import numpy as np
 
-__all__ = ["VideoRecorder", "eye_image", "make_renderer", "renderer_available"]
+__all__ = [
+    "VideoRecorder",
+    "eye_image",
+    "finish_videos",
+    "make_renderer",
+    "renderer_available",
+]
 
 _BACKEND_ERROR: str | None = None
 
@@ -116,21 +127,58 @@ def renderer_available() -> tuple[bool, str]:
     return _AVAILABLE
 
 
-class VideoRecorder:
-    """Record an MP4 from ``camera``: call ``maybe_capture(data)`` after every physics step."""
+_OPEN_RECORDERS: weakref.WeakSet[VideoRecorder] = weakref.WeakSet()
+"""Recorders whose file is still being written (see :func:`finish_videos`)."""
 
-    def __init__(self, model: mujoco.MjModel, path, fps: int = 30, width: int = 640,
-                 height: int = 480, camera: str | int = "track"):  # fmt: skip
+
+@contextmanager
+def _deferred_interrupt() -> Iterator[None]:
+    """Hold back Ctrl-C (SIGINT) until the block is done, so that it never lands inside the
+    encoder's write (imageio-ffmpeg kills the encoder, and loses the file, if it does)."""
+    if (
+        threading.current_thread() is not threading.main_thread()
+        or signal.getsignal(signal.SIGINT) is not signal.default_int_handler
+    ):
+        yield
+        return
+    caught: list[int] = []
+    signal.signal(signal.SIGINT, lambda signum, _frame: caught.append(signum))
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+    if caught:
+        raise KeyboardInterrupt
+
+
+class VideoRecorder:
+    """Record an MP4 from ``camera``: call ``maybe_capture(data)`` after every physics step.
+
+    Frames go to the encoder (H.264 via imageio-ffmpeg) as they are rendered, so memory stays
+    constant however long the run; ``close()`` finishes the file.  ``fps``: frames per
+    simulated second, 1-240; ``width``, ``height``: pixels (multiples of 8 keep the size)."""
+
+    def __init__(self, model: mujoco.MjModel, path: str | Path, fps: int = 30, width: int = 640,
+                 height: int = 480, camera: str | int = "track") -> None:  # fmt: skip
         if not (isinstance(fps, int) and 1 <= fps <= 240):
             raise ValueError(f"fps must be an int in [1, 240], got {fps!r}")
         self.model = model
         self.path = Path(path)
         self.fps = fps
         self.camera = camera
-        self.frames: list[np.ndarray] = []
+        self.frames = 0
+        """Frames written so far."""
         self._renderer = make_renderer(model, width, height)
         self._start: float | None = None
         self._closed = False
+        import imageio_ffmpeg
+
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self._writer = imageio_ffmpeg.write_frames(
+            str(self.path), (width, height), fps=fps, codec="libx264", macro_block_size=8,
+            ffmpeg_log_level="error")  # fmt: skip
+        self._writer.send(None)  # start the encoder
+        _OPEN_RECORDERS.add(self)
 
     def maybe_capture(self, data: mujoco.MjData) -> bool:
         """Grab a frame if sim time reached the next 1/fps instant; True if one was taken."""
@@ -138,32 +186,39 @@ class VideoRecorder:
             raise RuntimeError("recorder is closed")
         if self._start is None:  # frame k is due at start + k / fps: D seconds give D * fps
             self._start = data.time
-        if data.time + 1e-9 < self._start + len(self.frames) / self.fps:
+        if data.time + 1e-9 < self._start + self.frames / self.fps:
             return False
         self._renderer.update_scene(data, self.camera, scene_option=_OPTION)
-        self.frames.append(self._renderer.render().copy())
+        frame = self._renderer.render()
+        with _deferred_interrupt():
+            self._writer.send(np.ascontiguousarray(frame))
+            self.frames += 1
         return True
 
     def close(self) -> Path:
-        """Write the MP4 (H.264 via imageio-ffmpeg) and free the renderer."""
+        """Finish the MP4 and free the renderer; returns its path."""
         if self._closed:
             return self.path
         self._closed = True
-        self._renderer.close()
-        import imageio.v2 as imageio
-
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        with imageio.get_writer(self.path, fps=self.fps, codec="libx264", macro_block_size=8,
-                                ffmpeg_log_level="error") as w:  # fmt: skip
-            for f in self.frames:
-                w.append_data(f)
+        _OPEN_RECORDERS.discard(self)
+        with _deferred_interrupt():
+            self._renderer.close()
+            self._writer.close()  # waits for the encoder to write the file's end
         return self.path
 
-    def __enter__(self):
+    def __enter__(self) -> VideoRecorder:
         return self
 
-    def __exit__(self, *exc):
+    def __exit__(self, *exc: object) -> None:
         self.close()
+
+
+def finish_videos() -> list[tuple[Path, int]]:
+    """Finish every video still being written (e.g. on Ctrl-C): ``(path, frames)`` each."""
+    done = []
+    for rec in list(_OPEN_RECORDERS):
+        done.append((rec.close(), rec.frames))
+    return done
 
 
 _EYE_RENDERERS: dict[tuple[int, int], mujoco.Renderer] = {}

@@ -37,9 +37,7 @@ def test_bad_input_exits_2_naming_the_field(
 
 
 def test_unknown_command_exits_2(capsys: pytest.CaptureFixture[str]) -> None:
-    with pytest.raises(SystemExit) as exc:
-        main(["fly"])
-    assert exc.value.code == 2
+    assert main(["fly"]) == 2
     assert len(capsys.readouterr().err.strip().splitlines()) == 1
 
 
