@@ -105,3 +105,54 @@ def test_diagonal_gaps_are_the_two_trot_pairs() -> None:
     ph = {"left_arm": 0.45, "right_arm": 0.97, "left_leg": 0.0, "right_leg": 0.52}
     assert diagonal_gaps(ph) == pytest.approx([0.07, 0.03])
     assert diagonal_gaps({**ph, "right_leg": None}) == [None, pytest.approx(0.03)]
+
+
+def _straight_trot(duration: float) -> tuple[np.ndarray, ...]:
+    """A trot along +x at 0.06 m/s, sampled as the crawl records it (from the first tick)."""
+    t = np.arange(1, round(duration / DT) + 1) * DT
+    lags = {"left_arm": 0.5, "right_arm": 0.0, "left_leg": 0.0, "right_leg": 0.5}
+    touch = np.column_stack([_touch(t, 1.2, 0.7, lags[k]) for k in lags])
+    pos = np.column_stack([0.06 * t, np.zeros_like(t), np.full_like(t, 0.38)])
+    quat = np.tile(_quat_for_heading(0.0), (len(t), 1))
+    return t, touch, pos, quat
+
+
+@pytest.mark.parametrize("duration", [1.0, 2.0, 3.0, 3.9])
+def test_a_run_too_short_has_no_gait_figures_and_a_speed_that_matches_its_distance(
+    duration: float,
+) -> None:
+    t, touch, pos, quat = _straight_trot(duration)
+    s = summarize(t, touch, pos, quat)
+    assert s.distance_m == pytest.approx(0.06 * (t[-1] - t[0]), rel=1e-9)
+    assert s.speed_mps == pytest.approx(s.distance_m / (t[-1] - t[0]), rel=1e-9)
+    assert s.speed_mps > 0
+    for key in ("duty_factor", "swing_s", "stance_s", "phase"):
+        assert all(math.isnan(v) for v in getattr(s, key).values())
+    assert math.isnan(s.cycle_s) and math.isnan(s.hands_lead_s)
+    assert math.isnan(s.turning_radius_m)
+    assert any("run too short for gait figures" in w for w in s.warnings)
+    d = s.as_dict()
+    assert d["cycle_s"] is None and set(d["phase"].values()) == {None}
+
+
+def test_a_run_just_long_enough_has_its_gait_figures() -> None:
+    t, touch, pos, quat = _straight_trot(4.0)
+    s = summarize(t, touch, pos, quat)
+    assert not any("too short" in w for w in s.warnings)
+    assert s.speed_mps == pytest.approx(0.06, rel=1e-6)
+    assert all(0.6 < v < 0.8 for v in s.duty_factor.values())
+
+
+def test_the_summary_as_json_is_strict_and_says_why_a_value_is_null() -> None:
+    import json
+
+    def refuse(name: str) -> None:
+        raise ValueError(f"not strict JSON: {name}")
+
+    t, touch, pos, quat = _straight_trot(20.0)
+    s = summarize(t, touch, pos, quat)
+    assert s.turning_radius_m == math.inf  # a straight path
+    d = json.loads(json.dumps(s.as_dict()), parse_constant=refuse)
+    assert d["turning_radius_m"] is None
+    assert any(w.startswith("turning_radius_m: a straight path") for w in d["warnings"])
+    assert d["cycle_s"] == pytest.approx(1.2, abs=DT)

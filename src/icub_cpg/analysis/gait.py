@@ -136,9 +136,32 @@ def cycle_heading(h: np.ndarray, n: int) -> float:
     return last + 0.5 * (last - prev) * (n - 1) / n
 
 
+MIN_WINDOW_S = 2.0
+"""Shortest stretch (s) after the start-up that speed and the gait figures are measured over:
+about one and a half default gait cycles, the least that holds a whole cycle of every limb."""
+
+STRAIGHT_RAD = 0.2
+"""A heading change under this (rad, 11.5 deg) is a straight path: no turning radius."""
+
+GAIT_FIGURES = ("duty_factor", "swing_s", "stance_s", "phase", "cycle_s", "hands_lead_s",
+                "turning_radius_m")  # fmt: skip
+"""The figures that need whole gait cycles (NaN in a run too short to hold them)."""
+
+
+def _finite_or_none(value: object) -> object:
+    if isinstance(value, dict):
+        return {k: _finite_or_none(v) for k, v in value.items()}
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
 @dataclass(frozen=True)
 class GaitSummary:
-    """What ``icub-cpg crawl --json`` reports about a run."""
+    """What ``icub-cpg crawl --json`` reports about a run.
+
+    A figure that could not be measured is NaN (``turning_radius_m``: inf on a straight
+    path), and ``warnings`` says why, one sentence each."""
 
     distance_m: float
     speed_mps: float
@@ -150,9 +173,13 @@ class GaitSummary:
     cycle_s: float
     hands_lead_s: float
     turning_radius_m: float
+    warnings: tuple[str, ...] = ()
 
     def as_dict(self) -> dict[str, object]:
-        return {k: getattr(self, k) for k in self.__dataclass_fields__}
+        """The fields as JSON values: NaN and infinity become None, ``warnings`` a list."""
+        out = {k: _finite_or_none(getattr(self, k)) for k in self.__dataclass_fields__}
+        out["warnings"] = list(self.warnings)
+        return out
 
 
 def summarize(
@@ -169,6 +196,8 @@ def summarize(
 
     Distance is measured along the initial heading over the whole run; speed over the run
     after the first ``skip_s`` seconds (start-up); timing from the touch signals after it.
+    A run with less than :data:`MIN_WINDOW_S` after the start-up has its speed measured over
+    the whole run and no gait figures (:data:`GAIT_FIGURES` are NaN, with a warning).
     The heading change is taken from the heading at rest (the first sample) to the heading
     at the end averaged over whole gait cycles (:func:`cycle_heading`): the root link yaws
     back and forth by +-25 deg within every cycle of the crawl, so a single sample at the
@@ -181,9 +210,30 @@ def summarize(
     d = base_pos[-1, :2] - base_pos[0, :2]
     fwd = np.array([math.cos(h0), math.sin(h0)])
     distance = float(d @ fwd)
+    warnings: list[str] = []
     k0 = min(round(skip_s / dt), len(t) - 2)
+    if (len(t) - k0) * dt < MIN_WINDOW_S - 1e-9:  # samples after the start-up, as seconds
+        warnings.append(
+            f"run too short for gait figures: {t[-1] - t[0]:.2f} s, they need {MIN_WINDOW_S:g} s "
+            f"after the {skip_s:g} s start-up ({', '.join(GAIT_FIGURES)} are null; speed_mps "
+            "is measured over the whole run)"
+        )
+        nan4 = dict.fromkeys(LIMBS, math.nan)
+        return GaitSummary(
+            distance_m=distance,
+            speed_mps=distance / (t[-1] - t[0]),
+            heading_change_deg=math.degrees(h[-1] - h0),
+            duty_factor=dict(nan4),
+            swing_s=dict(nan4),
+            stance_s=dict(nan4),
+            phase=dict(nan4),
+            cycle_s=math.nan,
+            hands_lead_s=math.nan,
+            turning_radius_m=math.nan,
+            warnings=(*warnings, "heading_change_deg: from the last sample (no whole gait cycle)"),
+        )
     d_run = (base_pos[-1, :2] - base_pos[k0, :2]) @ fwd
-    speed = float(d_run / (t[-1] - t[k0])) if t[-1] > t[k0] else math.nan
+    speed = float(d_run / (t[-1] - t[k0]))
 
     stance = np.zeros(touch.shape, bool)
     gaits = {}
@@ -191,13 +241,25 @@ def summarize(
         c = clean(contacts(touch[k0:, i], on_n, off_n), max(1, round(min_s / dt)))
         stance[k0:, i] = c
         gaits[limb] = limb_gait(t[k0:], c)
+        for what in ("stance", "swing"):
+            if not math.isfinite(getattr(gaits[limb], f"{what}_s")):
+                warnings.append(f"{what}_s.{limb}: no complete {what} phase after the start-up")
     ref = gaits["left_leg"].touchdowns
     cycle = float(np.median(np.diff(ref))) if len(ref) >= 2 else math.nan
+    if len(ref) < 2:
+        warnings.append("cycle_s, phase: left_leg (the phase reference) touched down fewer "
+                        "than twice after the start-up")  # fmt: skip
     phase = {limb: lag_cycles(g.touchdowns, ref) for limb, g in gaits.items()}
     phase["left_leg"] = 0.0 if len(ref) else math.nan
+    if len(ref) >= 2:
+        for limb, lag in phase.items():
+            if not math.isfinite(lag):
+                warnings.append(f"phase.{limb}: no touchdown between two of left_leg's")
     n = round(cycle / dt) if cycle == cycle else 0
+    if n < 2 or len(h) < 2 * n:
+        warnings.append("heading_change_deg: from the last sample (no whole gait cycle)")
     turn = cycle_heading(h, n) - h0
-    if abs(turn) > 0.2:
+    if abs(turn) > STRAIGHT_RAD:
         # heading swept and path length between the midpoints of the first and last cycles
         # after the start-up (both windows one cycle long, so their offsets cancel)
         m = max(n, 1)
@@ -207,6 +269,9 @@ def summarize(
         radius = abs(path / swept) if b > a and swept != 0 else math.inf
     else:
         radius = math.inf
+    if radius == math.inf:
+        warnings.append(f"turning_radius_m: a straight path (heading changed less than "
+                        f"{math.degrees(STRAIGHT_RAD):.1f} deg)")  # fmt: skip
     # hands swing first: lift-off of each hand before that of its diagonal knee
     leads = []
     for hand, knee in (("left_arm", "right_leg"), ("right_arm", "left_leg")):
@@ -219,6 +284,9 @@ def summarize(
             )
             if len(prior):
                 leads.append(float(e - prior[np.argmin(np.abs(prior - e))]))
+    if not leads:
+        warnings.append("hands_lead_s: no hand lifted off within half a cycle of its diagonal "
+                        "knee")  # fmt: skip
     return GaitSummary(
         distance_m=distance,
         speed_mps=speed,
@@ -230,4 +298,5 @@ def summarize(
         cycle_s=cycle,
         hands_lead_s=float(np.mean(leads)) if leads else math.nan,
         turning_radius_m=radius,
+        warnings=tuple(warnings),
     )
