@@ -65,3 +65,59 @@ def test_pose_bad_input(argv: list[str], field: str, capsys: pytest.CaptureFixtu
     assert main(argv) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and field in err[0]
+
+
+def test_version(capsys: pytest.CaptureFixture[str]) -> None:
+    from importlib.metadata import version
+
+    assert main(["--version"]) == 0
+    assert capsys.readouterr().out.strip() == f"icub-cpg {version('icub-cpg')}"
+
+
+def test_bare_command_prints_the_usage_and_exits_2(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main([]) == 2
+    out, err = capsys.readouterr()
+    assert out == "" and err.startswith("usage: icub-cpg")
+    for command in ("crawl", "drum", "pose", "view", "figure", "bench"):
+        assert command in err
+
+
+def _refuse(name: str) -> None:
+    raise ValueError(f"not strict JSON: {name}")
+
+
+def test_strict_json_turns_nan_into_null_with_a_warning() -> None:
+    import json
+    import math
+
+    from icub_cpg.cli.main import strict_json
+
+    text = strict_json({"a": math.nan, "b": {"c": np.float64(math.inf)}, "d": np.arange(2),
+                        "ok": True, "warnings": ["given"]})  # fmt: skip
+    out = json.loads(text, parse_constant=_refuse)
+    assert out["a"] is None and out["b"] == {"c": None} and out["d"] == [0, 1]
+    assert out["ok"] is True
+    assert out["warnings"][0] == "given" and len(out["warnings"]) == 3
+    assert "warnings" not in json.loads(strict_json({"a": 1.0, "warnings": []}))
+
+
+@pytest.mark.parametrize("duration", ["1", "2", "3"])
+def test_a_short_crawl_prints_strict_json(duration: str, capsys) -> None:
+    import json
+
+    assert main(["crawl", "--duration", duration, "--json"]) == 0
+    out = json.loads(capsys.readouterr().out, parse_constant=_refuse)
+    assert out["cycle_s"] is None and set(out["phase"].values()) == {None}
+    assert any("run too short for gait figures" in w for w in out["warnings"])
+    assert out["speed_mps"] == pytest.approx(out["distance_m"] / out["duration_s"], rel=0.02)
+    assert out["fell"] is False
+
+
+def test_a_short_drum_run_prints_strict_json(capsys: pytest.CaptureFixture[str]) -> None:
+    import json
+
+    assert main(["drum", "--score", "examples/scores/basic.yaml", "--duration", "2",
+                 "--json"]) == 0  # fmt: skip
+    out = json.loads(capsys.readouterr().out, parse_constant=_refuse)
+    assert out["hit_rate"] is None and out["timing_error_ms"]["median"] is None
+    assert any("run too short" in w for w in out["warnings"])

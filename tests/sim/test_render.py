@@ -87,3 +87,21 @@ def test_a_robot_frees_its_eye_renderers_on_close():
     renderer = robot._eye_renderers[(320, 240)]
     robot.close()
     assert renderer._mjr_context is None and not robot._eye_renderers
+
+
+def test_finish_videos_closes_a_recording_left_open(scene, tmp_path):
+    import imageio.v3 as iio
+
+    from icub_cpg.sim.render import finish_videos
+
+    model, data = scene
+    path = tmp_path / "left_open.mp4"
+    rec = VideoRecorder(model, path, fps=30, width=320, height=240)
+    for _ in range(round(0.5 / model.opt.timestep)):
+        mujoco.mj_step(model, data)
+        rec.maybe_capture(data)
+    assert finish_videos() == [(path, 15)]
+    assert finish_videos() == []  # nothing left open
+    assert iio.imread(path).shape == (15, 240, 320, 3)
+    with pytest.raises(RuntimeError, match="closed"):
+        rec.maybe_capture(data)
