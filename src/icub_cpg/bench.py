@@ -126,5 +126,5 @@ def bench_crawl(duration: float = 20.0, repeats: int = 3) -> dict[str, float]:
     return {
         "crawl_realtime_factor": best.realtime_factor,
         "crawl_controller_share": best.controller_share,
-        "crawl_fell": float(best.fell_at_s is not None),
+        "crawl_fell": best.fell_at_s is not None,
     }
