@@ -87,10 +87,14 @@ def test_ctrl_c_exits_130_with_one_line(
     def interrupted(_args: object) -> int:
         raise KeyboardInterrupt
 
+    import signal
+
     monkeypatch.setattr(cli_main, "cmd_bench", interrupted)
+    handler = signal.getsignal(signal.SIGINT)
     assert main(["bench", "--json"]) == 130
     out, err = capsys.readouterr()
     assert out == "" and err.strip().splitlines() == ["icub-cpg bench: interrupted"]
+    assert signal.getsignal(signal.SIGINT) is handler  # Ctrl-C still works afterwards
 
 
 @pytest.mark.parametrize("spelling", ["all-fours", "all_fours"])

@@ -15,6 +15,7 @@ import json
 import math
 import signal
 import sys
+import threading
 from collections.abc import Sequence
 from typing import Any, NoReturn
 
@@ -163,10 +164,21 @@ def _finish_videos() -> list[str]:
     return [f"kept {path} ({frames} frames)" for path, frames in render.finish_videos()]
 
 
+def _finish_videos_uninterrupted() -> list[str]:
+    """:func:`_finish_videos` with Ctrl-C ignored meanwhile (a second one must not cut them)."""
+    if threading.current_thread() is not threading.main_thread():
+        return _finish_videos()
+    before = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        return _finish_videos()
+    finally:
+        signal.signal(signal.SIGINT, before)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``icub-cpg`` command; returns the exit status."""
-    parser = build_parser()
     try:
+        parser = build_parser()
         args = parser.parse_args(argv)
     except SystemExit as exc:  # --help, --version (0) or a bad option (2, already reported)
         return exc.code if isinstance(exc.code, int) else 2
@@ -185,8 +197,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         sys.stderr.write(f"icub-cpg {args.command}: error: {exc}\n")
         return 2
     except KeyboardInterrupt:
-        signal.signal(signal.SIGINT, signal.SIG_IGN)  # a second Ctrl-C must not cut the video
-        kept = _finish_videos()
+        kept = _finish_videos_uninterrupted()
         sys.stderr.write(f"icub-cpg {args.command}: interrupted{'; ' if kept else ''}"
                          f"{', '.join(kept)}\n")  # fmt: skip
         return 130
