@@ -214,9 +214,9 @@ def summarize(
     k0 = min(round(skip_s / dt), len(t) - 2)
     if (len(t) - k0) * dt < MIN_WINDOW_S - 1e-9:  # samples after the start-up, as seconds
         warnings.append(
-            f"run too short for gait figures: {t[-1] - t[0]:.2f} s, they need {MIN_WINDOW_S:g} s "
-            f"after the {skip_s:g} s start-up ({', '.join(GAIT_FIGURES)} are null; speed_mps "
-            "is measured over the whole run)"
+            f"run too short for gait figures ({len(t) * dt:.3g} s; they need "
+            f"{skip_s + MIN_WINDOW_S:g} s: {MIN_WINDOW_S:g} s after the {skip_s:g} s start-up): "
+            f"{', '.join(GAIT_FIGURES)} are null, and speed_mps is measured over the whole run"
         )
         nan4 = dict.fromkeys(LIMBS, math.nan)
         return GaitSummary(

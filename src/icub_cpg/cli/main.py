@@ -71,6 +71,10 @@ def _emit(result: dict[str, Any], as_json: bool) -> None:
         sys.stdout.write(strict_json(result) + "\n")
         return
     for k, v in result.items():
+        if k == "warnings":
+            for w in v or ():
+                sys.stdout.write(f"warning: {w}\n")
+            continue
         if isinstance(v, dict):
             v = ", ".join(
                 f"{a}={b:.4g}" if isinstance(b, float) else f"{a}={b}" for a, b in v.items()
