@@ -13,6 +13,7 @@ from icub_cpg.behaviors.crawl import Crawler, CrawlParams
 from icub_cpg.behaviors.episode import Episode, Fell, run_episode
 from icub_cpg.robot.protocol import Reading
 from icub_cpg.robot.safety import SafeRobot
+from icub_cpg.runs.video import start_video
 from icub_cpg.sim.robot import SimRobot
 from icub_cpg.sim.worlds import World
 
@@ -25,20 +26,6 @@ DEFAULT_MODEL = "iCubGazeboV2_5"
 
 ParamChanges = Sequence[tuple[float, Mapping[str, float | bool]]]
 """``(t, {CrawlParams field: value})`` pairs: changes sent to a running crawler at ``t`` s."""
-
-
-def start_video(robot: SimRobot, path: Path | None) -> str | None:
-    """Start recording ``robot`` to ``path`` if a renderer works; returns None, or why there
-    is no video (offscreen rendering unavailable)."""
-    if path is None:
-        return None
-    from icub_cpg.sim.render import renderer_available
-
-    ok, why = renderer_available()
-    if not ok:
-        return f"no video: offscreen rendering unavailable ({why})"
-    robot.record_video(path)
-    return None
 
 
 def crawl_once(
@@ -86,11 +73,9 @@ def crawl_once(
         while pending and reading.time - t0 >= pending[0][0] - 1e-9:
             crawler.set_params(crawler.with_changes(**pending.pop(0)[1]))
 
-    try:
-        ep = run_episode(SafeRobot(robot), crawler, duration, [CRAWL_FALL],
-                         on_tick=send_changes, progress=progress)  # fmt: skip
-    finally:
-        written = robot.close()
+    ep = run_episode(SafeRobot(robot), crawler, duration, [CRAWL_FALL],
+                     on_tick=send_changes, progress=progress)  # fmt: skip
+    written = robot.close()  # (on Ctrl-C, sim.render.finish_videos finishes the video)
     if video is not None and written is not None:
         print(f"wrote {written}", file=sys.stderr)
     return ep, crawler
