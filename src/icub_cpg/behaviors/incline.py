@@ -10,9 +10,11 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
+
+from icub_cpg.robot.protocol import Kinematics
 
 INCLINE_EVERY = 25
 """Control ticks between two samples of the incline (0.25 s at 100 Hz): a sample poses the
@@ -43,7 +45,11 @@ def roll_scale(incline: float, reversal_deg: float) -> float:
 
 
 def incline_sample(
-    kin: Any, sides: Sequence[Side] | None, quat: Any, q: np.ndarray, on: Sequence[bool]
+    kin: Kinematics | None,
+    sides: Sequence[Side] | None,
+    quat: ArrayLike | None,
+    q: np.ndarray,
+    on: Sequence[bool],
 ) -> float | None:
     """Incline (rad, uphill positive) of the lines from knee to hand, along the crawling
     direction, averaged over both sides, when all four limbs are on the ground (``on``, in

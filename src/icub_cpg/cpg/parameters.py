@@ -4,9 +4,9 @@ sits in the integrator's parameter rows, their bounds, and the finite-number che
 from __future__ import annotations
 
 import math
-from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from icub_cpg.cpg import kernel as K
 
@@ -91,7 +91,7 @@ MAX_SUBSTEP = 1e-3
 """Longest internal integration step (s); a longer ``dt`` is split into equal substeps."""
 
 
-def finite_array(name: str, value: Any) -> np.ndarray:
+def finite_array(name: str, value: ArrayLike) -> np.ndarray:
     """``value`` as a float array; ValueError naming ``name`` if it is not numbers or not
     finite."""
     try:

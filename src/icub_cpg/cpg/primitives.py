@@ -52,6 +52,7 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from icub_cpg.cpg import kernel as K
 from icub_cpg.cpg.parameters import (
@@ -63,13 +64,12 @@ from icub_cpg.cpg.parameters import (
     PARAMETERS,
     ROW,
     SEED,
-    STATE_NAMES,
     STATE_ROW,
     check_bounds,
     finite_array,
 )
 
-__all__ = ["DEFAULTS", "MU_OFF", "PARAMETERS", "STATE_NAMES", "MotorPrimitives"]
+__all__ = ["DEFAULTS", "MU_OFF", "PARAMETERS", "MotorPrimitives"]
 
 
 class MotorPrimitives:
@@ -133,7 +133,7 @@ class MotorPrimitives:
         self._kernel(self._S, self._P, self._CL, self._C, self._h, 0)
 
     # ------------------------------------------------------------------ parameters
-    def _broadcast(self, name: str, value: Any) -> np.ndarray:
+    def _broadcast(self, name: str, value: ArrayLike) -> np.ndarray:
         arr = finite_array(name, value)
         shape = (self.batch, self.n)
         if arr.shape == (self.n,) and not self.batched:
@@ -148,14 +148,14 @@ class MotorPrimitives:
             )
         return np.broadcast_to(arr, shape)
 
-    def _per_network(self, name: str, value: Any) -> np.ndarray:
+    def _per_network(self, name: str, value: ArrayLike) -> np.ndarray:
         arr = finite_array(name, value)
         allowed = [()] + ([(self.batch,)] if self.batched else [])
         if arr.shape not in allowed:
             raise ValueError(f"{name}: expected a scalar per network, got shape {arr.shape}")
         return np.broadcast_to(arr, (self.batch,))
 
-    def _square(self, name: str, value: Any) -> np.ndarray:
+    def _square(self, name: str, value: ArrayLike) -> np.ndarray:
         arr = finite_array(name, value)
         if arr.shape != (self.n, self.n):
             raise ValueError(f"{name}: expected shape ({self.n}, {self.n}), got {arr.shape}")
@@ -375,7 +375,7 @@ class MotorPrimitives:
         return ph if self.batched else ph[0]
 
     # ------------------------------------------------------------------ inputs
-    def _mask(self, name: str, mask: Any) -> np.ndarray:
+    def _mask(self, name: str, mask: ArrayLike) -> np.ndarray:
         arr = np.asarray(mask)
         if arr.dtype != bool:
             raise ValueError(f"{name}: expected a boolean mask")
@@ -384,11 +384,11 @@ class MotorPrimitives:
             raise ValueError(f"{name}: expected a mask of shape ({self.n},), got {arr.shape}")
         return np.broadcast_to(arr, shape)
 
-    def feedback(self, u: Any) -> None:
+    def feedback(self, u: ArrayLike) -> None:
         """Set the additive input ``u`` on ``dz`` (seed Eq 16's u_i); held until changed."""
         self._P[:, K.U, :] = self._broadcast("u", u)
 
-    def transition(self, mode: Any) -> None:
+    def transition(self, mode: ArrayLike) -> None:
         """Request Eq 16 transitions per DoF: 0 none, 1 fast (ends when z changes sign), 2 stop.
 
         Setting 1 on a DoF already in a fast transition keeps it going; 0 cancels any.
@@ -421,7 +421,7 @@ class MotorPrimitives:
                 msign[i] = 1.0 if sz[i] >= 0.0 else -1.0
             mode[i] = float(m)
 
-    def freeze(self, mask: Any) -> None:
+    def freeze(self, mask: ArrayLike) -> None:
         """Drum hit (Eqs 1-2): hold the masked DoFs where they are; they resume by themselves.
 
         An unperturbed copy of ``(x, z)`` runs on; once it comes back past the held position
@@ -436,7 +436,7 @@ class MotorPrimitives:
         S[:, K.FCOUNT, :][m] = 0.0
         S[:, K.FROZEN, :][m] = 1.0
 
-    def release(self, mask: Any) -> None:
+    def release(self, mask: ArrayLike) -> None:
         """End a freeze now: the state jumps to the unperturbed copy."""
         m = self._mask("mask", mask) & (self._S[:, K.FROZEN, :] > 0.5)
         S = self._S
