@@ -112,7 +112,8 @@ def cmd_crawl(args: argparse.Namespace) -> dict[str, Any]:
     world = Slope(args.slope) if args.slope else Flat()
     from icub_cpg.runs.crawl import crawl_once, summary
 
-    rec, crawler = crawl_once(params, args.duration, world=world, model=args.model, seed=args.seed,
+    rec, crawler = crawl_once(params, args.duration, world=world, model=args.model,
+                              pads=args.pads, seed=args.seed,
                               push_ns=args.push, touch_fault=args.touch_fault, video=video,
                               progress=None if args.json else "crawl",
                               changes=changes)  # fmt: skip
@@ -152,6 +153,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``crawl`` command."""
     from icub_cpg.behaviors.crawl import CrawlParams
     from icub_cpg.robot.icub import LIMBS
+    from icub_cpg.sim.pads import PAD_MODES
 
     d = CrawlParams()
     p = sub.add_parser("crawl", help="crawl on all fours with the closed-loop trot (seed Sec. 4)")
@@ -172,6 +174,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                         "uphill > 0 (default 0)")  # fmt: skip
     p.add_argument("--no-feedback", action="store_true", help="open loop: no touch feedback")
     p.add_argument("--model", type=model, default=DEFAULT_MODEL, help=model_help())
+    p.add_argument("--pads", type=name(PAD_MODES), default="legacy",
+                   help="touch-pad build: legacy (the gait was tuned on it) or facing (pads "
+                        "facing the floor, the same on both sides) (default legacy)")  # fmt: skip
     add_seed(p)
     p.add_argument("--push", type=number(-MAX_PUSH_NS, MAX_PUSH_NS, "N s"), default=0.0,
                    help=f"sideways impulse on the chest at mid-run, N s, -{MAX_PUSH_NS:g} to "
