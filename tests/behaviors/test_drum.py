@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from argparse import Namespace
 from pathlib import Path
 from types import SimpleNamespace
 
@@ -191,13 +190,11 @@ def test_issue_score_both_arms_share_the_tom_without_collisions() -> None:
 def test_moving_tom_followed_by_vision_missed_without(vision: bool) -> None:
     """``--moving-drums`` slides the tom 5 cm towards the snare: with vision the left stick
     follows it; without, it strikes the old spot, on the tom's rim, not its head."""
-    from icub_cpg.cli.drum import MOVE_BY, MOVE_DRUM, cmd_drum
+    from icub_cpg.runs.drum import MOVE_BY, MOVE_DRUM, drum_once
 
     assert MOVE_DRUM == "tom" and MOVE_BY[2] == 0.0 and np.hypot(*MOVE_BY[:2]) == 0.05
-    args = Namespace(score=str(ROOT / "examples" / "scores" / "basic.yaml"), duration=15.0,
-                     moving_drums=True, no_vision=not vision, no_feedback=False, video=None,
-                     plot=None, seed=0)  # fmt: skip
-    res = cmd_drum(args)
+    score = load_score(ROOT / "examples" / "scores" / "basic.yaml")
+    res = drum_once(score, 15.0, moving_drums=True, vision=vision, seed=0).result
     moved = res["moved_drum"]
     after = [h for h in res["hits"] if h["drum"] == "tom" and (h["time_s"] > moved["to_s"])]
     rims = [h for h in res["rim_hits"] if h["drum"] == "tom" and h["time_s"] > moved["to_s"]]

@@ -69,7 +69,7 @@ def start_video(robot: SimRobot, path: Path | None) -> bool:
 
 
 def cmd_pose(args: argparse.Namespace) -> dict[str, Any]:
-    from icub_cpg.behaviors.loop import run
+    from icub_cpg.behaviors.episode import run_episode
     from icub_cpg.behaviors.posture import PostureHold
     from icub_cpg.robot.safety import SafeRobot
     from icub_cpg.sim.robot import SimRobot
@@ -77,8 +77,9 @@ def cmd_pose(args: argparse.Namespace) -> dict[str, Any]:
     video = video_path(args.video)
     robot = SimRobot(model=args.model, posture=args.name, seed=args.seed)
     recording = start_video(robot, video)
-    reading = run(SafeRobot(robot), PostureHold(args.name), args.duration,
-                  progress=None if args.json else f"pose {args.name}")  # fmt: skip
+    ep = run_episode(SafeRobot(robot), PostureHold(args.name), args.duration, record=False,
+                     progress=None if args.json else f"pose {args.name}")  # fmt: skip
+    reading = ep.last
     if recording:
         print(f"wrote {robot.close()}", file=sys.stderr)
     return {
