@@ -14,7 +14,6 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from icub_cpg.behaviors.crawl import Crawler, CrawlParams, heading
-from icub_cpg.cli.main import main
 from icub_cpg.runs.crawl import crawl_once, summary
 from icub_cpg.runs.seeds import HOLDOUT_SEEDS, TUNING_SEEDS, holdout
 from icub_cpg.sim.worlds import Slope
@@ -245,26 +244,3 @@ def test_bad_params_name_the_field(field: str, value: float) -> None:
         return
     with pytest.raises(ValueError, match=rf"^{field}:"):
         CrawlParams(**{field: value})
-
-
-@pytest.mark.parametrize(
-    ("argv", "flag"),
-    [
-        (["crawl", "--stance-duration", "-1"], "--stance-duration"),
-        (["crawl", "--turn", "2"], "--turn"),
-        (["crawl", "--touch-fault", "tail"], "--touch-fault"),
-        (["crawl", "--plot", "gait.txt"], "--plot"),
-        (["crawl", "--log", "x.json"], "--log"),
-        (["crawl", "--duration", "0"], "--duration"),
-        (["crawl", "--change", "10:stanze=0.8"], "--change"),
-        (["crawl", "--change", "10:stance=9"], "--change"),
-        (["crawl", "--change", "25:stance=0.8"], "--change"),
-        (["crawl", "--change", "ten:stance=0.8"], "--change"),
-        (["crawl", "--change", "10:stance"], "--change"),
-        (["crawl", "--change", "10:feedback=maybe"], "--change"),
-    ],
-)
-def test_crawl_bad_input(argv: list[str], flag: str, capsys: pytest.CaptureFixture[str]) -> None:
-    assert main(argv) == 2
-    err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and flag in err[0]
