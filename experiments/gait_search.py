@@ -28,7 +28,6 @@ from __future__ import annotations
 import argparse
 import json
 import random
-import sys
 from dataclasses import asdict
 from pathlib import Path
 from typing import Any
@@ -153,6 +152,7 @@ def main() -> None:
     ap.add_argument("--base", default="{}", help="JSON CrawlParams changes to search around")
     ap.add_argument("--around", metavar="FILE:LINE", help="search around an earlier candidate")
     ap.add_argument("--screen", choices=("quick", "wide"), default="quick")
+    ap.add_argument("--scheduler", help="a running Dask scheduler (default: a local cluster)")
     ap.add_argument("--pads", choices=("legacy", "facing"), default="legacy",
                     help="touch pad build of the model (default: legacy)")  # fmt: skip
     args = ap.parse_args()
@@ -161,12 +161,10 @@ def main() -> None:
         return
     if not args.out:
         ap.error("--out is required (or --rank FILE)")
-    from multiprocessing import get_context
-
-    from tqdm import tqdm
 
     from icub_cpg.behaviors.crawl import CrawlParams
     from icub_cpg.robot.icub import POSTURES
+    from icub_cpg.runs.sweep import run_many
 
     base_kw = asdict(CrawlParams(**json.loads(args.base)))
     base_posture = {k: POSTURES["all_fours"][k if k == "torso_pitch" else f"l_{k}"]
@@ -188,8 +186,8 @@ def main() -> None:
         cands.append((kw, posture))
     screen = WIDE if args.screen == "wide" else SCENARIOS
     jobs = [(kw, joint_values(p), sc, args.pads) for kw, p in cands for _, sc in screen]
-    with get_context("spawn").Pool(2) as pool, open(args.out, "a") as f:
-        res = list(tqdm(pool.imap(run_job, jobs), total=len(jobs), file=sys.stderr))
+    res = run_many(jobs, run_job, label="gait search", scheduler=args.scheduler)
+    with open(args.out, "a") as f:
         n = len(screen)
         for i, (kw, posture) in enumerate(cands):
             runs = [{"tag": tag, **r} for (tag, _), r in zip(screen, res[n * i : n * (i + 1)],

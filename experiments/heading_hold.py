@@ -15,10 +15,11 @@ from __future__ import annotations
 
 import argparse
 import json
-from multiprocessing import get_context
 from typing import Any
 
 import numpy as np
+
+from icub_cpg.runs.sweep import run_many
 
 
 def _run(job: tuple[dict[str, Any], int, str]) -> tuple[float, float, float, bool, float]:
@@ -49,8 +50,7 @@ def main() -> None:
     variants = [{}] + [json.loads(v) for v in args.variants]
     seeds = args.seeds
     jobs = [(v, s, args.pads) for v in variants for s in seeds]
-    with get_context("spawn").Pool(2) as pool:
-        res = iter(pool.map(_run, jobs))
+    res = iter(run_many(jobs, _run, label="heading hold"))
     for v in variants:
         rs = [next(res) for _ in seeds]
         ends = " ".join(f"{r[0]:+6.1f}" for r in rs)

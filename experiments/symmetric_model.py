@@ -21,10 +21,11 @@ arbitrary radial axes.  The two knee pads therefore sit differently on the two s
 from __future__ import annotations
 
 import argparse
-from multiprocessing import get_context
 from typing import Any
 
 import numpy as np
+
+from icub_cpg.runs.sweep import run_many
 
 MIRROR = np.diag([1.0, -1.0, 1.0])  # the sagittal plane of the root frame (y is lateral)
 
@@ -180,8 +181,7 @@ def main() -> None:
     args = ap.parse_args()
     variants = list(VARIANTS)
     jobs = [(v, s) for v in variants for s in args.seeds]
-    with get_context("spawn").Pool(2) as pool:
-        res = iter(pool.map(_run, jobs))
+    res = iter(run_many(jobs, _run, label="symmetric model"))
     for v in variants:
         heads = " ".join(f"{next(res):+6.1f}" for _ in args.seeds)
         print(f"{v:38s} heading after 60 s (deg; nan: fell): {heads}")

@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 from matplotlib.figure import Figure
 
-from icub_cpg.runs.sweep import run_many, speed_sweep
+from icub_cpg.runs.sweep import SWEEP_SEEDS, run_many, speed_sweep
 
 SLOPE_FIGURE_RUNS: tuple[tuple[str, dict[str, Any]], ...] = (
     ("feedback, incline-aware steering (default)", {}),
@@ -34,7 +34,7 @@ def _slope_job(job: tuple[dict[str, Any], int, float, float]) -> dict[str, Any]:
 
 
 def slope_steering_figure(
-    seeds: Sequence[int] = (0, 1, 2, 3), duration: float = 20.0, degrees: float = 8.0
+    seeds: Sequence[int] = SWEEP_SEEDS, duration: float = 20.0, degrees: float = 8.0
 ) -> Figure:
     """Crawl up the slope with each of :data:`SLOPE_FIGURE_RUNS` and draw paths, headings
     and the crawler's incline estimate."""

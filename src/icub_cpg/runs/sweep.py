@@ -14,6 +14,8 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any, TypeVar
 
+from icub_cpg.runs.seeds import holdout
+
 J = TypeVar("J")
 R = TypeVar("R")
 
@@ -87,8 +89,8 @@ def run_many(
 
 INFANT_STANCES = (0.8, 0.904, 1.0, 1.1, 1.2)
 """Stance durations (s) of the speed sweep behind the infant-features figure."""
-SWEEP_SEEDS = (0, 1, 2, 3)
-"""Seeds of each stance setting in the sweep (20 runs in all)."""
+SWEEP_SEEDS = holdout(4)
+"""Seeds of each stance setting in the sweep (20 runs in all): held out from tuning."""
 SWEEP_RAMP_S = 3.0
 """The sweep's crawls grow their step over 3 s (``CrawlParams.ramp_s``), so that the fastest
 setting does not start at full amplitude."""
