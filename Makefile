@@ -44,6 +44,7 @@ figures: $(STAMP)
 
 report: $(STAMP)
 	$(BIN)/python experiments/crawl_report.py
+	$(BIN)/python experiments/drum_report.py
 
 clean:
 	rm -rf $(VENV) out .pytest_cache .ruff_cache
