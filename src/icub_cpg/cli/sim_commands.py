@@ -102,12 +102,9 @@ def cmd_view(args: argparse.Namespace) -> int:
             file=sys.stderr,
         )
         return 1
-    import mujoco.viewer
+    from icub_cpg.sim.viewer import view
 
-    from icub_cpg.sim.worlds import build_world, initial_state
-
-    model = build_world(world, args.model)
-    mujoco.viewer.launch(model, initial_state(model, world))
+    view(world, args.model)
     return 0
 
 
