@@ -13,6 +13,7 @@ from icub_cpg.behaviors.drum import DrumBehavior
 from icub_cpg.behaviors.loop import run
 from icub_cpg.behaviors.score import load_score, parse_score
 from icub_cpg.robot.safety import SafeRobot
+from icub_cpg.runs.seeds import HOLDOUT_SEEDS
 from icub_cpg.sim.robot import SimRobot
 from icub_cpg.sim.worlds import DrumStand, HitDetector, build_world
 
@@ -28,7 +29,7 @@ left_leg:  [rest, hihat, rest, hihat]
 
 @pytest.fixture(scope="module")
 def played() -> tuple[SimRobot, DrumBehavior]:
-    robot = SimRobot(DrumStand(), seed=0)
+    robot = SimRobot(DrumStand(), seed=HOLDOUT_SEEDS[0])
     b = DrumBehavior(parse_score(SCORE), vision=False)
     run(SafeRobot(robot), b, 8.0)
     return robot, b
@@ -73,7 +74,7 @@ def test_hit_freezes_the_limb_and_it_resumes_in_phase(played) -> None:
 
 
 def test_score_change_heard_from_next_bar_without_jump() -> None:
-    robot = SimRobot(DrumStand(), seed=1)
+    robot = SimRobot(DrumStand(), seed=HOLDOUT_SEEDS[1])
     b = DrumBehavior(parse_score(SCORE), vision=False)
     new = parse_score("tempo: 1.5\nright_arm: [rest, snare, rest, snare]\nright_leg: [bass]\n")
     state = {"start": None}
@@ -103,7 +104,7 @@ ARM_BODIES = ("shoulder", "upper_arm", "elbow", "forearm", "wrist", "hand")
 
 
 def _play(score, duration: float, hook=None, vision: bool = False):
-    robot = SimRobot(DrumStand(), seed=0)
+    robot = SimRobot(DrumStand(), seed=HOLDOUT_SEEDS[0])
     if hook is not None:
         robot.add_step_hook(lambda d: hook(robot, d))
     b = DrumBehavior(score, vision=vision)
@@ -194,7 +195,7 @@ def test_moving_tom_followed_by_vision_missed_without(vision: bool) -> None:
 
     assert MOVE_DRUM == "tom" and MOVE_BY[2] == 0.0 and np.hypot(*MOVE_BY[:2]) == 0.05
     score = load_score(ROOT / "examples" / "scores" / "basic.yaml")
-    res = drum_once(score, 15.0, moving_drums=True, vision=vision, seed=0).result
+    res = drum_once(score, 15.0, moving_drums=True, vision=vision, seed=HOLDOUT_SEEDS[0]).result
     moved = res["moved_drum"]
     after = [h for h in res["hits"] if h["drum"] == "tom" and (h["time_s"] > moved["to_s"])]
     rims = [h for h in res["rim_hits"] if h["drum"] == "tom" and h["time_s"] > moved["to_s"]]
