@@ -38,6 +38,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from functools import lru_cache
 
 import numpy as np
 
@@ -137,6 +138,41 @@ def heading(quat: np.ndarray) -> float:
     return math.atan2(-(2.0 * (x * y + w * z)), -(1.0 - 2.0 * (y * y + z * z)))
 
 
+Steering = tuple[tuple[float, ...], tuple[float, ...], float, tuple[float, ...]]
+"""What a turn input sets: the four pitch ``mu``, the Eq 15 gains, the torso roll goal (rad)
+and the four pitch amplitudes (rad)."""
+
+
+@lru_cache(maxsize=TURN_CACHE_SIZE)
+def steering(
+    amp_hip: float,
+    lift: tuple[float, ...],
+    turn_ratio_gain: float,
+    turn_roll_gain: float,
+    turn: float,
+    roll_share: float,
+    shoulder_ratio: float,
+    roll0: float,
+) -> Steering:
+    """The amplitudes, Eq 15 gains and torso roll goal at turn input ``turn`` (rad), for a hip
+    amplitude ``amp_hip`` (rad), the mid-swing lifts ``lift`` (rad, in ``SLAVE_LIFT`` order),
+    the ``CrawlParams`` turn gains, the torso roll's gain scaled by ``roll_share``, the
+    shoulder/hip amplitude ratio ``shoulder_ratio`` and the torso roll's posture goal ``roll0``
+    (rad).  Pure, so memoised: the heading hold's turn moves on a 0.01 rad grid and comes back
+    to the same values."""
+    ratio = 1.0 - turn_ratio_gain * turn  # left / right step-length ratio
+    left, right = 2.0 * ratio / (1.0 + ratio), 2.0 / (1.0 + ratio)
+    sr = shoulder_ratio  # pitch amplitudes
+    amps = [sr * left * amp_hip, sr * right * amp_hip, left * amp_hip, right * amp_hip]
+    mu4 = tuple(a * a if a > MIN_AMPLITUDE else MU_OFF for a in amps)
+    # Eq 15 weights from the lift wanted at mid-swing: arms lift shoulder roll and elbow with
+    # their shoulder pitch, legs the hip roll with their hip pitch
+    gains = tuple(g / max(amps[k], LIFT_AMPLITUDE_FLOOR)
+                  for g, k in zip(lift, SLAVE_LIMBS, strict=True))  # fmt: skip
+    roll = roll0 + turn_roll_gain * roll_share * turn
+    return mu4, gains, roll, tuple(math.sqrt(max(m, 0.0)) for m in mu4)
+
+
 class Crawler:
     """The crawling manager and its CPG network; a behaviour for :func:`behaviors.loop.run`.
 
@@ -181,11 +217,9 @@ class Crawler:
         ``CrawlParams.roll_reversal_deg``)."""
         self.incline_log: list[tuple[float, float]] = []  # (time s, estimated incline deg)
         self._tick = 0
-        self._scale_key: tuple[float, float] | None = None  # (incline, reversal) of _scale
-        self._scale = 1.0
-        self._steer_key: tuple | None = None  # (params, ramp) of _steer_consts
-        self._steer_consts: tuple = ()
-        self._turn_cache: dict[tuple[float, float], tuple] = {}  # see _apply, TURN_CACHE_SIZE
+        self._roll0 = 0.0  # the torso roll's posture goal (rad)
+        self._inputs_of: CrawlParams | None = None  # the inputs self._lift was taken from
+        self._lift: tuple[float, ...] = ()
         self._coupling_now: tuple[float, float] | None = None  # (gain, arm lead) in the network
 
     # ------------------------------------------------------------------ set-up
@@ -205,7 +239,7 @@ class Crawler:
         self.mp = mp
         self._x, self._y, self._z = st["x"], st["y"], st["z"]  # views of the state
         self._goal0 = goal0
-        self._steer_key = self._scale_key = None  # new goal, ratio and estimate
+        self._roll0 = float(goal0[TORSO_ROLL])
         self._t0 = reading.time
         # self-check: on all fours every limb carries load; a pad that reads none during the
         # first SELF_CHECK_S (before the rhythm has grown) is faulty
@@ -293,34 +327,13 @@ class Crawler:
         self.params = p
         turn = p.turn if turn is None else turn
         self._turn_now = turn
-        # what does not change with the turn (plain Python: on ~60 % of ticks the heading
-        # hold re-sends the amplitudes)
-        key = (p, self._ramp)
-        if key != self._steer_key:
-            # Eq 15 weights from the lift wanted at mid-swing: arms lift shoulder roll and
-            # elbow with their shoulder pitch, legs the hip roll with their hip pitch
-            lift = [getattr(p, name) for name in SLAVE_LIFT]
-            self._steer_consts = (p.step_amplitude * max(self._ramp, RAMP_FLOOR), lift,
-                                  float(self._goal0[TORSO_ROLL]))  # fmt: skip
-            self._steer_key = key
-            self._turn_cache = {}
-        # the heading hold's turn moves on a 0.01 rad grid: each (turn, roll scale) is
-        # computed once
-        found = self._turn_cache.get((turn, self.roll_scale))
-        if found is None:
-            amp_hip, lift, roll0 = self._steer_consts
-            ratio = 1.0 - p.turn_ratio_gain * turn  # left / right step-length ratio
-            left, right = 2.0 * ratio / (1.0 + ratio), 2.0 / (1.0 + ratio)
-            sr = self.shoulder_ratio  # pitch amplitudes
-            amps = [sr * left * amp_hip, sr * right * amp_hip, left * amp_hip, right * amp_hip]
-            mu4 = tuple(a * a if a > MIN_AMPLITUDE else MU_OFF for a in amps)
-            gains = tuple(g / max(amps[k], LIFT_AMPLITUDE_FLOOR)
-                          for g, k in zip(lift, SLAVE_LIMBS, strict=True))  # fmt: skip
-            roll = roll0 + p.turn_roll_gain * self.roll_scale * turn
-            found = (mu4, gains, roll, tuple(math.sqrt(max(m, 0.0)) for m in mu4))
-            if len(self._turn_cache) < TURN_CACHE_SIZE:
-                self._turn_cache[turn, self.roll_scale] = found
-        mu4, gains, roll, self._amp = found
+        if p is not self._inputs_of:  # what the turn does not change, once per new inputs
+            self._inputs_of = p
+            self._lift = tuple(getattr(p, name) for name in SLAVE_LIFT)
+        mu4, gains, roll, self._amp = steering(
+            p.step_amplitude * max(self._ramp, RAMP_FLOOR), self._lift, p.turn_ratio_gain,
+            p.turn_roll_gain, turn, self.roll_scale, self.shoulder_ratio, self._roll0,
+        )  # fmt: skip
         if steer:
             self.mp.set_dofs(STEER_DOFS, mu=mu4)
             self.mp.set_dofs(SLAVE_DOFS, slave_gain=gains)
@@ -390,10 +403,7 @@ class Crawler:
         else:  # a commanded turn is eased in once the gait runs (TURN_START_S, TURN_RAMP_S)
             ease = min(1.0, max(0.0, (t - TURN_START_S) / TURN_RAMP_S))
             turn = round(p.turn * ease, TURN_STEP)
-        key = (self._incline, p.roll_reversal_deg)  # the estimate changes every INCLINE_EVERY
-        if key != self._scale_key:
-            self._scale_key, self._scale = key, self._roll_scale_for(self._incline)
-        scale = self._scale
+        scale = roll_scale(self._incline, p.roll_reversal_deg)  # memoised
         if ramp != self._ramp:
             self._ramp = ramp
             self.roll_scale = scale

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from functools import lru_cache
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -33,6 +34,7 @@ Side = tuple[str, np.ndarray, str, np.ndarray]
 """(hand frame, point in it, knee frame, point in it) of one side (m)."""
 
 
+@lru_cache(maxsize=4096)
 def roll_scale(incline: float, reversal_deg: float) -> float:
     """The torso roll's gain factor at an estimated incline (rad): 1 up to
     ``INCLINE_DEAD_DEG``, then linearly to 0 at ``reversal_deg`` and on to ``ROLL_SCALE_MIN``,
