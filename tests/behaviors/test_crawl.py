@@ -244,3 +244,17 @@ def test_bad_params_name_the_field(field: str, value: float) -> None:
         return
     with pytest.raises(ValueError, match=rf"^{field}:"):
         CrawlParams(**{field: value})
+
+
+def test_steering_sets_the_step_ratio_and_the_torso_roll() -> None:
+    from icub_cpg.behaviors.crawl import steering
+
+    lift = (0.2, 0.9, 0.2, 0.9, -0.03, -0.03)
+    mu, gains, roll, amp = steering(0.4, lift, -0.2, -0.7, 0.0, 1.0, 0.8, 0.1)
+    assert amp == pytest.approx((0.32, 0.32, 0.4, 0.4)) and mu == pytest.approx(np.square(amp))
+    assert roll == 0.1 and gains[0] == pytest.approx(0.2 / 0.32)
+    # a left turn with a negative ratio gain: left steps 1.1 times the right ones
+    _, _, roll, amp = steering(0.4, lift, -0.2, -0.7, 0.5, 0.5, 0.8, 0.1)
+    assert amp[2] / amp[3] == pytest.approx(1.1) and amp[0] / amp[1] == pytest.approx(1.1)
+    assert (amp[2] + amp[3]) / 2 == pytest.approx(0.4)  # the mean step is kept
+    assert roll == pytest.approx(0.1 - 0.7 * 0.5 * 0.5)
