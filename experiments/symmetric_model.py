@@ -157,20 +157,12 @@ def symmetrize(model: Any, changes: tuple[str, ...]) -> None:
 
 
 def _run(job: tuple[str, int]) -> float:
-    import icub_cpg.sim.robot as sim_robot
     from icub_cpg.behaviors.crawl import CrawlParams
     from icub_cpg.runs.crawl import crawl_once, summary
-    from icub_cpg.sim.worlds import build_world
 
     variant, seed = job
-
-    def build(world: Any, model_name: str, *, pads: str = "legacy") -> Any:
-        m = build_world(world, model_name, pads=pads)
-        symmetrize(m, VARIANTS[variant])
-        return m
-
-    sim_robot.build_world = build  # set for every job: a worker runs several
-    rec, _ = crawl_once(CrawlParams(heading_gain=0.0), 60.0, seed=seed)
+    rec, _ = crawl_once(CrawlParams(heading_gain=0.0), 60.0, seed=seed,
+                        edit_model=lambda m: symmetrize(m, VARIANTS[variant]))  # fmt: skip
     s = summary(rec)
     return float("nan") if s["fell"] else s["heading_change_deg"]
 

@@ -161,3 +161,13 @@ def test_the_ground_points_lie_on_the_floor_on_all_fours(degrees: float, pads: s
         local = robot.kinematics.point(reading.q, frame, np.array(offset))
         height = float(normal @ (rot @ local + reading.base_pos - floor))
         assert abs(height) < 0.01, (limb, height)
+
+
+def test_edit_model_changes_this_robots_model_only() -> None:
+    def heavier_head(model) -> None:
+        model.body_mass[model.body("head").id] *= 2.0
+
+    plain, edited = SimRobot(), SimRobot(edit_model=heavier_head)
+    head = plain.model.body("head").id
+    assert edited.model.body_mass[head] == pytest.approx(2.0 * plain.model.body_mass[head])
+    assert SimRobot().model.body_mass[head] == plain.model.body_mass[head]  # not the cache's

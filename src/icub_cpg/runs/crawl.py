@@ -14,7 +14,7 @@ from icub_cpg.behaviors.episode import Episode, Fell, run_episode
 from icub_cpg.robot.protocol import Reading
 from icub_cpg.robot.safety import SafeRobot
 from icub_cpg.runs.video import start_video
-from icub_cpg.sim.robot import SimRobot
+from icub_cpg.sim.robot import ModelEdit, SimRobot
 from icub_cpg.sim.worlds import World
 
 CRAWL_FALL = Fell(band_m=(0.2, 0.6), max_tilt_deg=70.0)
@@ -41,6 +41,7 @@ def crawl_once(
     progress: str | None = None,
     changes: ParamChanges = (),
     posture: Mapping[str, float] | None = None,
+    edit_model: ModelEdit | None = None,
 ) -> tuple[Episode, Crawler]:
     """Crawl in simulation for ``duration`` s (or until the robot falls, :data:`CRAWL_FALL`);
     returns the episode and the crawler (its oscillator log).
@@ -52,14 +53,21 @@ def crawl_once(
     ``changes``: see :data:`ParamChanges`, each checked before the run starts (a time outside
     the run or a bad value raises ValueError naming ``changes`` or the field); ``posture``:
     all-fours joint angles (rad, by name) to place the robot in and crawl about, instead of
-    ``POSTURES["all_fours"]``."""
+    ``POSTURES["all_fours"]``; ``edit_model``: see :class:`~icub_cpg.sim.robot.SimRobot`."""
     pending = sorted(changes, key=lambda c: c[0])
     crawler = Crawler(params, posture="all_fours" if posture is None else posture)
     for t_change, kw in pending:  # refused before the run, not in the middle of it
         if not math.isfinite(t_change) or not 0.0 <= t_change <= duration:
             raise ValueError(f"changes: time {t_change!r} is not within the run (0-{duration} s)")
         crawler.with_changes(**kw)
-    robot = SimRobot(world=world, model=model, pads=pads, seed=seed, posture_joints=posture)
+    robot = SimRobot(
+        world=world,
+        model=model,
+        pads=pads,
+        seed=seed,
+        posture_joints=posture,
+        edit_model=edit_model,
+    )
     if touch_fault:
         robot.fail_touch([touch_fault])
     if push_ns:

@@ -30,6 +30,10 @@ fours settles at 0.403 m, sitting at 0.178 m (measured on the flat floor)."""
 HEAD_BODIES = ("neck_1", "neck_2", "head")
 
 
+ModelEdit = Callable[[mujoco.MjModel], None]
+"""A change made in place to a freshly built model (``SimRobot(edit_model=...)``)."""
+
+
 class SimKinematics:
     """Forward kinematics on a private copy of the model's data (base fixed at the origin)."""
 
@@ -129,7 +133,9 @@ class SimRobot:
     ``posture``: the start posture's placement, ``all_fours`` or ``sitting``;
     ``posture_joints`` (rad, by joint name) places other joint angles that way instead of
     ``POSTURES[posture]``; ``pads``: the touch pad build, ``legacy`` (the default) or
-    ``facing`` (``sim.pads``).
+    ``facing`` (``sim.pads``); ``edit_model``: called with the freshly built model (this
+    robot's own copy) before the robot is placed, to run on a variant of it (other masses,
+    mirrored parts).
     """
 
     MAX_TIMESTEP = TIMESTEP
@@ -145,11 +151,14 @@ class SimRobot:
         posture: str = "all_fours",
         pads: str = "legacy",
         posture_joints: Mapping[str, float] | None = None,
+        edit_model: ModelEdit | None = None,
     ) -> None:
         self.world = world if world is not None else Flat()
         self.model_name = model
         self.pads = check_pads(pads)
         self.model = build_world(self.world, model, pads=self.pads)
+        if edit_model is not None:  # a variant of the model, before the robot is placed
+            edit_model(self.model)
         if timestep is not None:
             if not (0 < timestep <= self.MAX_TIMESTEP):
                 raise ValueError(
