@@ -10,11 +10,13 @@ from collections.abc import Callable
 
 import numpy as np
 
+from icub_cpg.behaviors.crawl_dofs import PITCH as CRAWL_PITCH
 from icub_cpg.cpg import TROT, MotorPrimitives, embed
 from icub_cpg.cpg import reference as R
+from icub_cpg.robot.icub import CRAWL_DOFS as CRAWL_DOF_NAMES
 
-CRAWL_DOFS = 22
-PITCH = [0, 4, 8, 12]  # the four limb pitch oscillators in a 22-DoF crawling-like network
+CRAWL_DOFS = len(CRAWL_DOF_NAMES)
+PITCH = list(CRAWL_PITCH)  # the four limb pitch oscillators, as in the crawler's network
 
 
 def crawl_like_network(batch: int | None = None) -> MotorPrimitives:

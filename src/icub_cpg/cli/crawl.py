@@ -25,7 +25,7 @@ from icub_cpg.cli.options import (
 from icub_cpg.cli.sim_commands import MAX_SLOPE_DEG
 
 if TYPE_CHECKING:
-    from icub_cpg.behaviors.crawl import Crawler
+    from icub_cpg.behaviors.crawl import Crawler, CrawlParams
     from icub_cpg.behaviors.episode import Episode
 
 
@@ -34,7 +34,7 @@ CRAWL_FLAGS = {"stance_s": "--stance-duration", "swing_s": "--swing-duration",
 """``CrawlParams`` fields set by their own ``crawl`` option: field -> option."""
 
 
-def params_from_args(args: argparse.Namespace) -> Any:
+def params_from_args(args: argparse.Namespace) -> CrawlParams:
     """The ``CrawlParams`` the options ask for (a bad value: UsageError naming its option)."""
     from icub_cpg.behaviors.crawl import CrawlParams
 
@@ -58,7 +58,7 @@ CHANGE_NAMES = {"stance": "stance_s", "swing": "swing_s", "step": "step_amplitud
 
 
 def parse_changes(
-    specs: Sequence[str], duration: float, params: Any
+    specs: Sequence[str], duration: float, params: CrawlParams
 ) -> list[tuple[float, dict[str, Any]]]:
     """``--change T:NAME=VALUE[,NAME=VALUE...]`` -> ``(t, {field: value})``, checked against
     the parameters they would produce (bad input raises UsageError naming ``--change``)."""

@@ -23,6 +23,7 @@ from icub_cpg.cli.options import (
 
 if TYPE_CHECKING:
     from icub_cpg.sim.robot import SimRobot
+    from icub_cpg.sim.worlds import World
 
 __all__ = ["output_path", "register", "start_video", "video_path", "world_from_name"]
 
@@ -30,7 +31,7 @@ MAX_SLOPE_DEG = 20.0
 """Steepest floor a command accepts (deg); the same bound as ``sim.worlds.MAX_SLOPE_DEG``."""
 
 
-def world_from_name(value: str) -> Any:
+def world_from_name(value: str) -> World:
     """``flat``, ``slope:DEG`` or ``drums`` -> a world options object (bad input: UsageError
     naming WORLD)."""
     from icub_cpg.sim.worlds import DrumStand, Flat, Slope
