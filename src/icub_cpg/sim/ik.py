@@ -14,7 +14,7 @@ Each iteration solves the differential IK QP (``daqp``) for a velocity and integ
 ``dt``; the loop stops when the point is within ``tol`` of the target or after ``iters``
 iterations.  Cost: ~0.3-1 ms per iteration for a 4-DoF limb on the dev VM; a warm start (the
 previous solution for a target that moved by millimetres) converges in 2-5 iterations.
-Positions are in the world frame here; :class:`~icub_cpg.sim.robot.SimKinematics` converts from
+Positions are in the world frame here; :class:`~icub_cpg.sim.kinematics.SimKinematics` converts from
 the robot's root frame.
 
 The drum stand's stick tips (``sim.drumstand``) also have a plain solver, :func:`reach_ik`:

@@ -8,6 +8,7 @@ layer, never by behaviours.
 
 from __future__ import annotations
 
+from collections import deque
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 
@@ -18,8 +19,10 @@ from icub_cpg.robot.icub import JOINT_NAMES, LIMBS, posture_angles, urdf_joint_l
 from icub_cpg.robot.protocol import CameraInfo, DrumInfo, Hit, Reading
 from icub_cpg.sim.drums import PEDAL_SIZE, marker_offset, marker_size, move_drum
 from icub_cpg.sim.floor import floor_normal
+from icub_cpg.sim.kinematics import SimKinematics
 from icub_cpg.sim.model import TIMESTEP, ModelInfo, TouchReader
 from icub_cpg.sim.pads import GROUND_POINTS, check_pads
+from icub_cpg.sim.randomize import PhysicsDraw, apply_physics, draw_physics, noisy_touch
 from icub_cpg.sim.worlds import DrumStand, Flat, World, build_world, initial_state
 
 TORSO_BODIES = ("root_link", "torso_1", "torso_2", "chest")
@@ -34,96 +37,6 @@ ModelEdit = Callable[[mujoco.MjModel], None]
 """A change made in place to a freshly built model (``SimRobot(edit_model=...)``)."""
 
 
-class SimKinematics:
-    """Forward kinematics on a private copy of the model's data (base fixed at the origin)."""
-
-    def __init__(self, model: mujoco.MjModel, qpos_adr: np.ndarray) -> None:
-        self.model = model
-        self.data = mujoco.MjData(model)
-        self.qpos_adr = qpos_adr
-        self.free = model.jnt_type[0] == mujoco.mjtJoint.mjJNT_FREE
-        self._ik = None
-        self.last_error = float("nan")  # remaining distance (m) of the last solve()
-        self._posed: np.ndarray | None = None  # the q whose kinematics self.data holds
-        self._frames: dict[str, tuple[int, int]] = {}  # frame name -> (kind, id)
-        self._root = model.body("root_link").id
-        # views into self.data, made once (each attribute access builds a new array object)
-        self._xpos, self._xmat = self.data.xpos, self.data.xmat.reshape(-1, 3, 3)
-
-    def _qpos(self, q: np.ndarray) -> np.ndarray:
-        qpos = self.model.qpos0.copy()
-        if self.free:
-            qpos[0:7] = [0, 0, 0, 1, 0, 0, 0]
-        qpos[self.qpos_adr] = q
-        return qpos
-
-    def _frame(self, frame: str) -> tuple[np.ndarray, np.ndarray]:
-        """World pose (position, rotation) of a body, site or geom in ``self.data``."""
-        m, d = self.model, self.data
-        found = self._frames.get(frame)
-        if found is None:
-            for kind, obj in enumerate((mujoco.mjtObj.mjOBJ_BODY, mujoco.mjtObj.mjOBJ_SITE,
-                                        mujoco.mjtObj.mjOBJ_GEOM)):  # fmt: skip
-                i = mujoco.mj_name2id(m, obj, frame)
-                if i >= 0:
-                    found = self._frames[frame] = (kind, i)
-                    break
-            else:
-                raise ValueError(f"frame: no body, site or geom called {frame!r}")
-        kind, i = found
-        if kind == 0:
-            return self._xpos[i], self._xmat[i]
-        if kind == 1:
-            return d.site_xpos[i], d.site_xmat[i].reshape(3, 3)
-        return d.geom_xpos[i], d.geom_xmat[i].reshape(3, 3)
-
-    def point(self, q: np.ndarray, frame: str, offset: np.ndarray | None = None) -> np.ndarray:
-        pos, rot = self.pose(q, frame)
-        if offset is None:
-            return pos
-        return pos + rot @ np.asarray(offset, float)
-
-    def pose(self, q: np.ndarray, frame: str) -> tuple[np.ndarray, np.ndarray]:
-        """Position (m) and rotation matrix of ``frame`` (a body, site or geom) in the root
-        link's frame, with joint angles ``q``."""
-        d, posed = self.data, self._posed
-        q = np.asarray(q, dtype=float)
-        if posed is None or posed.shape != q.shape or not (posed == q).all():
-            # several frames of one posture (the crawler's incline estimate) cost one pass
-            d.qpos[:] = self._qpos(q)
-            mujoco.mj_kinematics(self.model, d)
-            self._posed = q.copy()
-        pos, rot = self._frame(frame)
-        root = self._root
-        Rt = self._xmat[root].T
-        return Rt @ (pos - self._xpos[root]), Rt @ rot
-
-    def solve(
-        self,
-        frame: str,
-        target: np.ndarray,
-        q0: np.ndarray,
-        joints: Sequence[str],
-        tol: float = 2e-4,
-    ) -> np.ndarray:
-        """Joint angles (all joints, ``q0`` except ``joints``) putting ``frame`` at ``target``
-        (root frame, m), by :class:`icub_cpg.sim.ik.PointIK` (mink); the closest reachable point
-        within the joint limits when ``target`` is out of reach."""
-        from icub_cpg.sim.ik import PointIK
-
-        if self._ik is None:
-            self._ik = PointIK(self.model)
-        d = self.data
-        d.qpos[:] = self._qpos(np.asarray(q0, float))
-        mujoco.mj_kinematics(self.model, d)
-        self._posed = None
-        R, p = self._xmat[self._root], self._xpos[self._root]
-        world = p + R @ np.asarray(target, dtype=float)
-        res = self._ik.solve(frame, world, d.qpos.copy(), joints, tol=tol)
-        self.last_error = res.error
-        return res.qpos[self.qpos_adr].copy()
-
-
 class SimRobot:
     """The simulated iCub in a MuJoCo world (a :class:`Robot`).
 
@@ -135,7 +48,8 @@ class SimRobot:
     ``POSTURES[posture]``; ``pads``: the touch pad build, ``legacy`` (the default) or
     ``facing`` (``sim.pads``); ``edit_model``: called with the freshly built model (this
     robot's own copy) before the robot is placed, to run on a variant of it (other masses,
-    mirrored parts).
+    mirrored parts); ``randomize``: a seed of randomized physics (``sim.randomize``:
+    friction, masses, servo gains, damping, touch noise, command delay), None for nominal.
     """
 
     MAX_TIMESTEP = TIMESTEP
@@ -152,6 +66,7 @@ class SimRobot:
         pads: str = "legacy",
         posture_joints: Mapping[str, float] | None = None,
         edit_model: ModelEdit | None = None,
+        randomize: int | None = None,
     ) -> None:
         self.world = world if world is not None else Flat()
         self.model_name = model
@@ -165,6 +80,11 @@ class SimRobot:
                     f"timestep: expected a value in (0, {self.MAX_TIMESTEP}] s, got {timestep!r}"
                 )
             self.model.opt.timestep = timestep
+        self.physics: PhysicsDraw | None = None
+        """The randomized physics this robot runs on (``randomize``), else None."""
+        if randomize is not None:
+            self.physics = draw_physics(randomize, self.model)
+            apply_physics(self.model, self.physics)
         self.info = ModelInfo.from_model(self.model)
         joints = None if posture_joints is None else posture_angles(posture_joints)
         self.data = initial_state(self.model, self.world, posture=posture, joints=joints)
@@ -181,6 +101,10 @@ class SimRobot:
         self._touch = TouchReader(self.model)
         self._faulty: set[str] = set()
         self._hooks: list[Callable[[mujoco.MjData], None]] = []
+        self._pending: deque[tuple[float, np.ndarray]] = deque()  # delayed commands
+        self._delay = self.physics.command_delay_s if self.physics is not None else 0.0
+        self._touch_rng = (np.random.default_rng([randomize, 0x70C]) if randomize is not None
+                           else None)  # fmt: skip
         self._push: tuple[float, float, np.ndarray] | None = None
         self._free = self.model.jnt_type[0] == mujoco.mjtJoint.mjJNT_FREE
         self._torso_body = self.model.body("chest").id
@@ -233,7 +157,10 @@ class SimRobot:
 
     def read(self) -> Reading:
         d = self.data
-        touch = dict(zip(LIMBS, self._touch.forces(d), strict=True))
+        forces = self._touch.forces(d)
+        if self.physics is not None and self._touch_rng is not None:
+            forces = noisy_touch(forces, self.physics, self._touch_rng).tolist()
+        touch = dict(zip(LIMBS, forces, strict=True))
         for limb in self._faulty:
             touch[limb] = 0.0
         pos = quat = None
@@ -259,15 +186,22 @@ class SimRobot:
         t = np.asarray(targets, dtype=float)
         if t.shape != (len(JOINT_NAMES),):
             raise ValueError(f"targets: expected shape ({len(JOINT_NAMES)},), got {t.shape}")
+        if self._delay > 0.0:  # reaches the servos command_delay_s from now
+            self._pending.append((float(self.data.time) + self._delay, t.copy()))
+            return
         self._ctrl[self._aids] = t
 
     def advance(self, dt: float) -> None:
         n = max(1, round(dt / self.model.opt.timestep))
         m, d = self.model, self.data
-        if not self._hooks and self._video is None and self._push is None:
+        pending = self._pending
+        if not self._hooks and self._video is None and self._push is None and not pending:
             mujoco.mj_step(m, d, nstep=n)
             return
+        half_step = 0.5 * m.opt.timestep
         for _ in range(n):
+            while pending and pending[0][0] <= d.time + half_step:
+                self._ctrl[self._aids] = pending.popleft()[1]
             self._apply_push()
             mujoco.mj_step(m, d)
             for hook in self._hooks:

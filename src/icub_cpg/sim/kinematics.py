@@ -1,0 +1,98 @@
+"""Forward (and, through mink, inverse) kinematics of the simulated body in its root frame."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import mujoco
+import numpy as np
+
+
+class SimKinematics:
+    """Forward kinematics on a private copy of the model's data (base fixed at the origin)."""
+
+    def __init__(self, model: mujoco.MjModel, qpos_adr: np.ndarray) -> None:
+        self.model = model
+        self.data = mujoco.MjData(model)
+        self.qpos_adr = qpos_adr
+        self.free = model.jnt_type[0] == mujoco.mjtJoint.mjJNT_FREE
+        self._ik = None
+        self.last_error = float("nan")  # remaining distance (m) of the last solve()
+        self._posed: np.ndarray | None = None  # the q whose kinematics self.data holds
+        self._frames: dict[str, tuple[int, int]] = {}  # frame name -> (kind, id)
+        self._root = model.body("root_link").id
+        # views into self.data, made once (each attribute access builds a new array object)
+        self._xpos, self._xmat = self.data.xpos, self.data.xmat.reshape(-1, 3, 3)
+
+    def _qpos(self, q: np.ndarray) -> np.ndarray:
+        qpos = self.model.qpos0.copy()
+        if self.free:
+            qpos[0:7] = [0, 0, 0, 1, 0, 0, 0]
+        qpos[self.qpos_adr] = q
+        return qpos
+
+    def _frame(self, frame: str) -> tuple[np.ndarray, np.ndarray]:
+        """World pose (position, rotation) of a body, site or geom in ``self.data``."""
+        m, d = self.model, self.data
+        found = self._frames.get(frame)
+        if found is None:
+            for kind, obj in enumerate((mujoco.mjtObj.mjOBJ_BODY, mujoco.mjtObj.mjOBJ_SITE,
+                                        mujoco.mjtObj.mjOBJ_GEOM)):  # fmt: skip
+                i = mujoco.mj_name2id(m, obj, frame)
+                if i >= 0:
+                    found = self._frames[frame] = (kind, i)
+                    break
+            else:
+                raise ValueError(f"frame: no body, site or geom called {frame!r}")
+        kind, i = found
+        if kind == 0:
+            return self._xpos[i], self._xmat[i]
+        if kind == 1:
+            return d.site_xpos[i], d.site_xmat[i].reshape(3, 3)
+        return d.geom_xpos[i], d.geom_xmat[i].reshape(3, 3)
+
+    def point(self, q: np.ndarray, frame: str, offset: np.ndarray | None = None) -> np.ndarray:
+        pos, rot = self.pose(q, frame)
+        if offset is None:
+            return pos
+        return pos + rot @ np.asarray(offset, float)
+
+    def pose(self, q: np.ndarray, frame: str) -> tuple[np.ndarray, np.ndarray]:
+        """Position (m) and rotation matrix of ``frame`` (a body, site or geom) in the root
+        link's frame, with joint angles ``q``."""
+        d, posed = self.data, self._posed
+        q = np.asarray(q, dtype=float)
+        if posed is None or posed.shape != q.shape or not (posed == q).all():
+            # several frames of one posture (the crawler's incline estimate) cost one pass
+            d.qpos[:] = self._qpos(q)
+            mujoco.mj_kinematics(self.model, d)
+            self._posed = q.copy()
+        pos, rot = self._frame(frame)
+        root = self._root
+        Rt = self._xmat[root].T
+        return Rt @ (pos - self._xpos[root]), Rt @ rot
+
+    def solve(
+        self,
+        frame: str,
+        target: np.ndarray,
+        q0: np.ndarray,
+        joints: Sequence[str],
+        tol: float = 2e-4,
+    ) -> np.ndarray:
+        """Joint angles (all joints, ``q0`` except ``joints``) putting ``frame`` at ``target``
+        (root frame, m), by :class:`icub_cpg.sim.ik.PointIK` (mink); the closest reachable point
+        within the joint limits when ``target`` is out of reach."""
+        from icub_cpg.sim.ik import PointIK
+
+        if self._ik is None:
+            self._ik = PointIK(self.model)
+        d = self.data
+        d.qpos[:] = self._qpos(np.asarray(q0, float))
+        mujoco.mj_kinematics(self.model, d)
+        self._posed = None
+        R, p = self._xmat[self._root], self._xpos[self._root]
+        world = p + R @ np.asarray(target, dtype=float)
+        res = self._ik.solve(frame, world, d.qpos.copy(), joints, tol=tol)
+        self.last_error = res.error
+        return res.qpos[self.qpos_adr].copy()
