@@ -28,3 +28,17 @@ def test_crawl_bad_input(argv: list[str], flag: str, capsys: pytest.CaptureFixtu
     assert main(argv) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and flag in err[0]
+
+
+def test_randomize_reports_the_draw_and_changes_the_run(capsys: pytest.CaptureFixture[str]) -> None:
+    import json
+
+    runs = {}
+    for extra in ([], ["--randomize", "5"]):
+        assert main(["crawl", "--duration", "3", "--json", *extra]) == 0
+        runs[bool(extra)] = json.loads(capsys.readouterr().out)
+    assert "physics" not in runs[False]
+    p = runs[True]["physics"]
+    assert p["seed"] == 5 and 0.5 <= p["friction"] <= 1.5
+    assert 0.9 <= p["mass"]["min"] <= p["mass"]["max"] <= 1.1 and "head" in p["mass"]["each"]
+    assert runs[True]["distance_m"] != runs[False]["distance_m"]

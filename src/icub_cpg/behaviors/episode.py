@@ -116,6 +116,8 @@ class Episode:
     realtime_factor: float = math.nan
     controller_share: float = math.nan
     last: Reading | None = None
+    physics: dict[str, object] | None = None
+    """What the body ran on when the runner knows it (randomized physics), else None."""
 
     @property
     def duration_s(self) -> float:

@@ -16,6 +16,7 @@ from icub_cpg.cli.options import (
     UsageError,
     add_seed,
     hyphenated,
+    integer,
     model,
     model_help,
     name,
@@ -113,7 +114,7 @@ def cmd_crawl(args: argparse.Namespace) -> dict[str, Any]:
     from icub_cpg.runs.crawl import crawl_once, summary
 
     rec, crawler = crawl_once(params, args.duration, world=world, model=args.model,
-                              pads=args.pads, seed=args.seed,
+                              pads=args.pads, seed=args.seed, randomize=args.randomize,
                               push_ns=args.push, touch_fault=args.touch_fault, video=video,
                               progress=None if args.json else "crawl",
                               changes=changes)  # fmt: skip
@@ -178,6 +179,11 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="touch-pad build: legacy (the gait was tuned on it) or facing (pads "
                         "facing the floor, the same on both sides) (default legacy)")  # fmt: skip
     add_seed(p)
+    p.add_argument("--randomize", metavar="SEED", type=integer(0, 2**32 - 1),
+                   help="run on randomized physics drawn from SEED, 0 to 4294967295: friction "
+                        "x0.5-1.5, link masses x0.9-1.1, servo gains x0.8-1.2, joint damping "
+                        "x0.7-1.3, touch noise 5 %% + 2 N, command delay 0-20 ms; the JSON "
+                        "reports the draw under physics (default: nominal physics)")  # fmt: skip
     p.add_argument("--push", type=number(-MAX_PUSH_NS, MAX_PUSH_NS, "N s"), default=0.0,
                    help=f"sideways impulse on the chest at mid-run, N s, -{MAX_PUSH_NS:g} to "
                         f"{MAX_PUSH_NS:g}: positive pushes the robot to its left (world +y), "

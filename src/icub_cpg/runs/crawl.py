@@ -42,6 +42,7 @@ def crawl_once(
     changes: ParamChanges = (),
     posture: Mapping[str, float] | None = None,
     edit_model: ModelEdit | None = None,
+    randomize: int | None = None,
 ) -> tuple[Episode, Crawler]:
     """Crawl in simulation for ``duration`` s (or until the robot falls, :data:`CRAWL_FALL`);
     returns the episode and the crawler (its oscillator log).
@@ -53,7 +54,9 @@ def crawl_once(
     ``changes``: see :data:`ParamChanges`, each checked before the run starts (a time outside
     the run or a bad value raises ValueError naming ``changes`` or the field); ``posture``:
     all-fours joint angles (rad, by name) to place the robot in and crawl about, instead of
-    ``POSTURES["all_fours"]``; ``edit_model``: see :class:`~icub_cpg.sim.robot.SimRobot`."""
+    ``POSTURES["all_fours"]``; ``edit_model``, ``randomize`` (a seed of randomized physics,
+    :mod:`icub_cpg.sim.randomize`): see :class:`~icub_cpg.sim.robot.SimRobot`; the draw is
+    then ``Episode.physics``."""
     pending = sorted(changes, key=lambda c: c[0])
     crawler = Crawler(params, posture="all_fours" if posture is None else posture)
     for t_change, kw in pending:  # refused before the run, not in the middle of it
@@ -67,6 +70,7 @@ def crawl_once(
         seed=seed,
         posture_joints=posture,
         edit_model=edit_model,
+        randomize=randomize,
     )
     if touch_fault:
         robot.fail_touch([touch_fault])
@@ -83,6 +87,7 @@ def crawl_once(
 
     ep = run_episode(SafeRobot(robot), crawler, duration, [CRAWL_FALL],
                      on_tick=send_changes, progress=progress)  # fmt: skip
+    ep.physics = robot.physics.as_dict() if robot.physics is not None else None
     written = robot.close()  # (on Ctrl-C, sim.render.finish_videos finishes the video)
     if video is not None and written is not None:
         print(f"wrote {written}", file=sys.stderr)
@@ -105,6 +110,8 @@ def summary(ep: Episode) -> dict[str, object]:
         realtime_factor=ep.realtime_factor,
         controller_share=ep.controller_share,
     )
+    if ep.physics is not None:
+        out["physics"] = ep.physics
     return {
         k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in out.items()
     }

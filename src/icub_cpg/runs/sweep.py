@@ -24,7 +24,8 @@ R = TypeVar("R")
 class CrawlJob:
     """One crawl of a sweep: ``CrawlParams`` changes from the defaults, the start seed, the
     duration (s), the floor slope (deg, uphill > 0), a faulty pad's limb, a mid-run lateral
-    push (N s), the touch-pad build (``legacy`` or ``facing``)."""
+    push (N s), the touch-pad build (``legacy`` or ``facing``), a seed of randomized physics
+    (None: nominal)."""
 
     params: dict[str, Any] = field(default_factory=dict)
     seed: int = 0
@@ -33,6 +34,7 @@ class CrawlJob:
     touch_fault: str | None = None
     push_ns: float = 0.0
     pads: str = "legacy"
+    randomize: int | None = None
 
 
 def crawl_job(job: CrawlJob) -> dict[str, Any]:
@@ -43,7 +45,8 @@ def crawl_job(job: CrawlJob) -> dict[str, Any]:
 
     world = Slope(job.slope_deg) if job.slope_deg else Flat()
     ep, _ = crawl_once(CrawlParams(**job.params), job.duration, world=world, seed=job.seed,
-                       touch_fault=job.touch_fault, push_ns=job.push_ns, pads=job.pads)  # fmt: skip
+                       touch_fault=job.touch_fault, push_ns=job.push_ns, pads=job.pads,
+                       randomize=job.randomize)  # fmt: skip
     return {"params": job.params, "seed": job.seed, "slope": job.slope_deg,
             "touch_fault": job.touch_fault, "push_ns": job.push_ns, **summary(ep)}  # fmt: skip
 
