@@ -1,6 +1,6 @@
 """Every measurement behind the crawling results, in one run, on held-out seeds: writes
 docs/results/crawl.json and docs/results/crawl.md (the targets table first, then every run).
-About 3 min on 2 cores (``make report``):
+About 5 min on 2 cores (``make report``):
 
     .venv/bin/python experiments/crawl_report.py [--scheduler tcp://HOST:PORT]
 """
@@ -18,13 +18,14 @@ import numpy as np
 from icub_cpg.analysis.gait import diagonal_gaps, phase_apart
 from icub_cpg.analysis.gait_plots import infant_stats
 from icub_cpg.analysis.records import plain, strict_json
-from icub_cpg.runs.seeds import TUNING_SEEDS, holdout
+from icub_cpg.runs.seeds import PHYSICS_SEEDS, TUNING_SEEDS, holdout
 from icub_cpg.runs.sweep import INFANT_STANCES, SWEEP_RAMP_S, CrawlJob, run_many
 
 OUT = Path(__file__).resolve().parent.parent / "docs" / "results"
 LONG = holdout(8)  # the 60 s runs on the flat
 PAIRED = holdout(10, first=8)  # feedback on and off, slope / push / flat
 FEW = holdout(4, first=18)  # turns, touch faults (2 of them), the speed sweep
+# and the randomized-physics runs: one per draw of runs.seeds.PHYSICS_SEEDS
 PAIRS = {"LA-RL": ("left_arm", "right_leg"), "RA-LL": ("right_arm", "left_leg"),
          "LA-RA": ("left_arm", "right_arm"), "LL-RL": ("left_leg", "right_leg"),
          "LA-LL": ("left_arm", "left_leg"), "RA-RL": ("right_arm", "right_leg")}  # fmt: skip
@@ -47,6 +48,9 @@ def jobs() -> tuple[list[CrawlJob], list[str]]:
     for st in INFANT_STANCES:
         kw = {"stance_s": st, "ramp_s": SWEEP_RAMP_S}
         out += [(f"speed_{st}", CrawlJob(kw, s, 20.0)) for s in FEW]
+    start = holdout(len(PHYSICS_SEEDS))  # a start seed per physics draw
+    out += [("randomized_60s", CrawlJob({}, s, 60.0, randomize=r))
+            for s, r in zip(start, PHYSICS_SEEDS, strict=True)]  # fmt: skip
     return [j for _, j in out], [t for t, _ in out]
 
 
@@ -127,6 +131,26 @@ def targets(by: dict[str, list[Run]], infant: dict[str, float]) -> list[tuple[st
         f"{infant['speed_max_mps']:.3f} m/s",
         infant["pearson_speed_stance"] <= -0.9,
     ))  # fmt: skip
+    rnd = by["randomized_60s"]
+    heading_ok = sum(not r["fell"] and abs(r["heading_change_deg"]) <= 10.0 for r in rnd)
+    slow = [r for r in rnd if r["fell"] or r["speed_mps"] < 0.08]
+    rows.append((
+        f"randomized physics ({len(rnd)} draws), 60 s: no fall",
+        f"{sum(r['fell'] for r in rnd)} of {len(rnd)} fell",
+        not any(r["fell"] for r in rnd),
+    ))  # fmt: skip
+    rows.append((
+        f"randomized physics, 60 s: heading within +-10 deg in >= 90 % ({len(rnd)} draws)",
+        f"{heading_ok} of {len(rnd)}; heading "
+        f"{_span([r['heading_change_deg'] for r in rnd if not r['fell']], ' deg', 2)}",
+        heading_ok >= 0.9 * len(rnd),
+    ))  # fmt: skip
+    rows.append((
+        "randomized physics, 60 s: speed >= 0.08 m/s in every run",
+        f"{len(rnd) - len(slow)} of {len(rnd)}; speed "
+        f"{_span([r['speed_mps'] for r in rnd if not r['fell']], ' m/s')}",
+        not slow,
+    ))  # fmt: skip
     for cond, label in (("slope8", "8 deg slope"), ("push3", "3 N s push"), ("flat", "flat")):
         fb, ol = by[f"{cond}_fb1"], by[f"{cond}_fb0"]
         mean, se, ahead = _paired(fb, ol)
@@ -156,7 +180,8 @@ def markdown(by: dict[str, list[Run]], rows: list[tuple[str, str, bool]]) -> str
         "",
         "Written by `make report` (`.venv/bin/python experiments/crawl_report.py`); do not edit.",
         f"Seeds {used[0]}-{used[-1]}, held out (`icub_cpg.runs.seeds`): the defaults were "
-        f"chosen on seeds {tuning}.",
+        f"chosen on seeds {tuning}. Randomized physics: draws {PHYSICS_SEEDS[0]}-"
+        f"{PHYSICS_SEEDS[-1]} of `icub-cpg crawl --randomize` (ranges: `icub_cpg.sim.randomize`).",
         "",
         "## Targets",
         "",

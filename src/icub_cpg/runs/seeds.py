@@ -22,3 +22,8 @@ def holdout(n: int, first: int = 0) -> tuple[int, ...]:
             f"n: expected first + n <= {len(HOLDOUT_SEEDS)} held-out seeds, got {first} + {n}"
         )
     return HOLDOUT_SEEDS[first : first + n]
+
+
+PHYSICS_SEEDS: tuple[int, ...] = tuple(range(1000, 1050))
+"""Seeds of randomized physics (``SimRobot(randomize=...)``) that reports use; no choice of a
+gain or posture has looked at them."""

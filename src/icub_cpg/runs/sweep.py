@@ -48,7 +48,8 @@ def crawl_job(job: CrawlJob) -> dict[str, Any]:
                        touch_fault=job.touch_fault, push_ns=job.push_ns, pads=job.pads,
                        randomize=job.randomize)  # fmt: skip
     return {"params": job.params, "seed": job.seed, "slope": job.slope_deg,
-            "touch_fault": job.touch_fault, "push_ns": job.push_ns, **summary(ep)}  # fmt: skip
+            "touch_fault": job.touch_fault, "push_ns": job.push_ns, "randomize": job.randomize,
+            **summary(ep)}  # fmt: skip
 
 
 def run_many(
