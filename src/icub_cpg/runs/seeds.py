@@ -11,8 +11,8 @@ from __future__ import annotations
 TUNING_SEEDS: tuple[int, ...] = tuple(range(20))
 """Seeds 0-19: used while choosing gains, postures and rules (searches, scans, comparisons)."""
 
-HOLDOUT_SEEDS: tuple[int, ...] = tuple(range(20, 60))
-"""Seeds 20-59: never used to choose anything; reports and tests use these."""
+HOLDOUT_SEEDS: tuple[int, ...] = tuple(range(20, 100))
+"""Seeds 20-99: never used to choose anything; reports and tests use these."""
 
 
 def holdout(n: int, first: int = 0) -> tuple[int, ...]:
