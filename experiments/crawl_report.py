@@ -8,6 +8,7 @@ About 5 min on 2 cores (``make report``):
 from __future__ import annotations
 
 import argparse
+import json
 import math
 from collections.abc import Callable
 from pathlib import Path
@@ -30,6 +31,8 @@ PAIRS = {"LA-RL": ("left_arm", "right_leg"), "RA-LL": ("right_arm", "left_leg"),
          "LA-RA": ("left_arm", "right_arm"), "LL-RL": ("left_leg", "right_leg"),
          "LA-LL": ("left_arm", "left_leg"), "RA-RL": ("right_arm", "right_leg")}  # fmt: skip
 Run = dict[str, Any]
+FRICTION_BINS = ((0.5, 0.8), (0.8, 1.2), (1.2, 1.5))
+"""Floor friction factors the randomized runs are grouped by."""
 
 
 def jobs() -> tuple[list[CrawlJob], list[str]]:
@@ -59,12 +62,14 @@ def in_trot(r: Run) -> bool:
     return all(d is not None and d <= 0.1 for d in diagonal_gaps(r["phase"]))
 
 
-def _span(values: list[float], unit: str = "", digits: int = 3) -> str:
+def _span(values: list[float], unit: str = "", decimals: int = 3) -> str:
     vals = [v for v in values if v is not None and math.isfinite(v)]
     if not vals:
         return "-"
     lo, hi = min(vals), max(vals)
-    return f"{lo:.{digits}g}{unit}" if lo == hi else f"{lo:.{digits}g} to {hi:.{digits}g}{unit}"
+    if lo == hi:
+        return f"{lo:.{decimals}f}{unit}"
+    return f"{lo:.{decimals}f} to {hi:.{decimals}f}{unit}"
 
 
 def _paired(fb: list[Run], ol: list[Run]) -> tuple[float, float, int]:
@@ -85,7 +90,7 @@ def targets(by: dict[str, list[Run]], infant: dict[str, float]) -> list[tuple[st
         "+-10 deg",
         f"{len(ok)} of {len(flat)}; {sum(r['fell'] for r in flat)} falls; speed "
         f"{_span([r['speed_mps'] for r in flat], ' m/s')}; heading "
-        f"{_span([r['heading_change_deg'] for r in flat], ' deg', 2)}",
+        f"{_span([r['heading_change_deg'] for r in flat], ' deg', 1)}",
         len(ok) == len(flat),
     ))  # fmt: skip
     fast = by["speed_0.8"]
@@ -142,7 +147,7 @@ def targets(by: dict[str, list[Run]], infant: dict[str, float]) -> list[tuple[st
     rows.append((
         f"randomized physics, 60 s: heading within +-10 deg in >= 90 % ({len(rnd)} draws)",
         f"{heading_ok} of {len(rnd)}; heading "
-        f"{_span([r['heading_change_deg'] for r in rnd if not r['fell']], ' deg', 2)}",
+        f"{_span([r['heading_change_deg'] for r in rnd if not r['fell']], ' deg', 1)}",
         heading_ok >= 0.9 * len(rnd),
     ))  # fmt: skip
     rows.append((
@@ -189,6 +194,15 @@ def markdown(by: dict[str, list[Run]], rows: list[tuple[str, str, bool]]) -> str
         "|---|---|---|",
     ]
     lines += [f"| {t} | {m} | {'yes' if ok else '**no**'} |" for t, m, ok in rows]
+    lines += ["", "## Randomized physics by floor friction (60 s, defaults)", "",
+              "| friction factor | runs | falls | speed >= 0.08 m/s | heading within +-10 deg |",
+              "|---|---|---|---|---|"]  # fmt: skip
+    for lo, hi in FRICTION_BINS:
+        rs = [r for r in by.get("randomized_60s", []) if lo <= r["physics"]["friction"] < hi]
+        up = [r for r in rs if not r["fell"]]
+        fast = sum(r["speed_mps"] >= 0.08 for r in up)
+        straight = sum(abs(r["heading_change_deg"]) <= 10.0 for r in up)
+        lines.append(f"| {lo:g}-{hi:g} | {len(rs)} | {len(rs) - len(up)} | {fast} | {straight} |")
     lines += ["", "## Every run", "",
               "| group | seed | distance m | speed m/s | heading deg | fell (s) | duty min | "
               "phase LA/RA/RL vs LL | hands lead s | radius m | rt factor | ctrl share |",
@@ -214,12 +228,17 @@ def markdown(by: dict[str, list[Run]], rows: list[tuple[str, str, bool]]) -> str
 def main(argv: list[str] | None = None, run: Callable[..., list[Run]] = run_many) -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n", 1)[0])
     ap.add_argument("--scheduler", help="a running Dask scheduler (default: a local cluster)")
+    ap.add_argument("--from-json", action="store_true",
+                    help="rewrite the tables from crawl.json, run nothing")  # fmt: skip
     args = ap.parse_args(argv)
-    todo, tags = jobs()
-    results = [plain(r) for r in run(todo, label="crawl report", scheduler=args.scheduler)]
-    by: dict[str, list[Run]] = {}
-    for tag, r in zip(tags, results, strict=True):
-        by.setdefault(tag, []).append(r)
+    if args.from_json:
+        by: dict[str, list[Run]] = json.loads((OUT / "crawl.json").read_text())["runs"]
+    else:
+        todo, tags = jobs()
+        results = [plain(r) for r in run(todo, label="crawl report", scheduler=args.scheduler)]
+        by = {}
+        for tag, r in zip(tags, results, strict=True):
+            by.setdefault(tag, []).append(r)
     infant = infant_stats([r for k in by if k.startswith("speed_") for r in by[k]])
     rows = targets(by, infant)
     report = {"targets": [{"target": t, "measured": m, "met": ok} for t, m, ok in rows],
