@@ -159,3 +159,36 @@ def slope_figure(groups: list[tuple[str, list[dict[str, Any]]]], degrees: float)
     fig.suptitle(f"Crawling up a {degrees:g} deg slope, {len(groups[0][1])} seeds per variant")
     fig.tight_layout()
     return fig
+
+
+def robustness_figure(runs: list[dict[str, Any]], duration: float) -> Figure:
+    """Crawls on randomized physics: speed and heading change against the floor friction
+    factor, and speed against the mean link-mass factor; a cross marks a fall.  Each run is a
+    crawl summary with its ``physics`` draw (``icub-cpg crawl --randomize``)."""
+    fig, (a1, a2, a3) = plt.subplots(1, 3, figsize=(15, 4.4))
+    friction = np.array([r["physics"]["friction"] for r in runs])
+    mass = np.array([np.mean(list(r["physics"]["mass"]["each"].values())) for r in runs])
+    speed = np.array([r["speed_mps"] if r["speed_mps"] is not None else np.nan for r in runs])
+    head = np.array([r["heading_change_deg"] if r["heading_change_deg"] is not None else np.nan
+                     for r in runs])  # fmt: skip
+    fell = np.array([bool(r["fell"]) for r in runs])
+    for ax, x, y in ((a1, friction, speed), (a2, friction, head), (a3, mass, speed)):
+        ax.plot(x[~fell], y[~fell], "o", color="tab:blue", label="stayed up")
+        ax.plot(x[fell], y[fell], "x", color="tab:red", ms=9, label="fell")
+    a1.axhline(0.08, color="gray", lw=0.8, ls="--")
+    a3.axhline(0.08, color="gray", lw=0.8, ls="--")
+    a2.axhspan(-10, 10, color="tab:green", alpha=0.12, lw=0)
+    a1.set_xlabel("floor friction factor")
+    a1.set_ylabel("speed (m/s)")
+    a1.set_title("speed (dashed: 0.08 m/s)")
+    a2.set_xlabel("floor friction factor")
+    a2.set_ylabel("heading change (deg, left +)")
+    a2.set_title("heading (band: +-10 deg)")
+    a3.set_xlabel("mean link-mass factor")
+    a3.set_ylabel("speed (m/s)")
+    a3.set_title("speed against mass")
+    a1.legend(loc="lower right", fontsize=8)
+    fig.suptitle(f"Default crawl on {len(runs)} draws of randomized physics, {duration:g} s each, "
+                 f"{int(fell.sum())} fell")  # fmt: skip
+    fig.tight_layout()
+    return fig

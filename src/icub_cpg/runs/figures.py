@@ -54,9 +54,28 @@ def infant_features_figure() -> Figure:
     return infant_figure(speed_sweep())
 
 
+ROBUSTNESS_DRAWS = 40
+"""Draws of randomized physics in the robustness figure (the first of ``PHYSICS_SEEDS``)."""
+ROBUSTNESS_S = 30.0
+"""Length (s) of each crawl of the robustness figure."""
+
+
+def robustness_figure() -> Figure:
+    """The default crawl on randomized physics: speed and heading against friction and mass."""
+    from icub_cpg.analysis.gait_plots import robustness_figure as draw
+    from icub_cpg.runs.seeds import PHYSICS_SEEDS, holdout
+    from icub_cpg.runs.sweep import CrawlJob
+
+    draws = PHYSICS_SEEDS[:ROBUSTNESS_DRAWS]
+    jobs = [CrawlJob({}, s, ROBUSTNESS_S, randomize=r)
+            for s, r in zip(holdout(len(draws)), draws, strict=True)]  # fmt: skip
+    return draw(run_many(jobs, label="randomized physics"), ROBUSTNESS_S)
+
+
 SIM_FIGURES: dict[str, tuple[Any, str]] = {
     "infant-features": (infant_features_figure, "running the speed sweep (20 simulated runs)"),
     "slope-steering": (slope_steering_figure, "crawling up the 8 deg slope (12 simulated runs)"),
+    "robustness": (robustness_figure, "crawling on randomized physics (40 simulated runs)"),
 }
 """Figures drawn from simulated runs: name -> (function returning the figure, what is printed
 while it runs)."""
