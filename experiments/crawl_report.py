@@ -195,6 +195,8 @@ def markdown(by: dict[str, list[Run]], rows: list[tuple[str, str, bool]]) -> str
     ]
     lines += [f"| {t} | {m} | {'yes' if ok else '**no**'} |" for t, m, ok in rows]
     lines += ["", "## Randomized physics by floor friction (60 s, defaults)", "",
+              "Figure: `icub-cpg figure robustness` "
+              "([../figures/robustness.png](../figures/robustness.png)).", "",
               "| friction factor | runs | falls | speed >= 0.08 m/s | heading within +-10 deg |",
               "|---|---|---|---|---|"]  # fmt: skip
     for lo, hi in FRICTION_BINS:
