@@ -54,8 +54,9 @@ class Termination(Protocol):
     name: str
     """Short name of the condition, e.g. ``fell`` (the episode reports which one ended it)."""
 
-    def check(self, robot: Robot, reading: Reading) -> str | None:
-        """A one-line reason if the episode must end now, else None (called every tick)."""
+    def checker(self, robot: Robot) -> Callable[[Reading], str | None]:
+        """The check for ``robot``, made once per episode: called every tick with the
+        reading, it returns a one-line reason if the episode must end now, else None."""
         ...
 
 
@@ -77,19 +78,24 @@ class Fell:
         if not 0.0 < self.max_tilt_deg <= 90.0:
             raise ValueError(f"max_tilt_deg: expected (0, 90] deg, got {self.max_tilt_deg!r}")
 
-    def check(self, robot: Robot, reading: Reading) -> str | None:
-        body = find(robot, BodyWatch)
-        if body is None:
-            return None
+    def checker(self, robot: Robot) -> Callable[[Reading], str | None]:
+        body = find(robot, BodyWatch)  # looked up once: a protocol check costs ~18 us
         lo, hi = self.band_m
-        if body.torso_or_head_on_floor():
-            return "torso or head on the floor"
-        height = body.torso_height()
-        if not lo <= height <= hi:
-            return f"torso height {height:.2f} m outside [{lo}, {hi}]"
-        if body.upright_cosine() < math.cos(math.radians(self.max_tilt_deg)):
-            return f"trunk tilted more than {self.max_tilt_deg:g} deg"
-        return None
+        min_cos = math.cos(math.radians(self.max_tilt_deg))
+
+        def check(reading: Reading) -> str | None:
+            if body is None:
+                return None
+            if body.torso_or_head_on_floor():
+                return "torso or head on the floor"
+            height = body.torso_height()
+            if not lo <= height <= hi:
+                return f"torso height {height:.2f} m outside [{lo}, {hi}]"
+            if body.upright_cosine() < min_cos:
+                return f"trunk tilted more than {self.max_tilt_deg:g} deg"
+            return None
+
+        return check
 
 
 @dataclass
@@ -157,6 +163,8 @@ def run_episode(
         behavior = _Remembering(behavior)
         last_command = behavior.last_targets
 
+    checks = [(term.name, term.checker(robot)) for term in terminations]
+
     def tick(reading: Reading) -> bool:
         if on_tick is not None:
             on_tick(reading)
@@ -168,10 +176,10 @@ def run_episode(
             ep.base_quat.append(reading.base_quat)
             ep.q.append(reading.q)
             ep.target.append(last_command())
-        for term in terminations:
-            reason = term.check(robot, reading)
+        for name, check in checks:
+            reason = check(reading)
             if reason:
-                ep.ended_by, ep.end_reason, ep.ended_at_s = term.name, reason, reading.time
+                ep.ended_by, ep.end_reason, ep.ended_at_s = name, reason, reading.time
                 return True
         return False
 
