@@ -8,7 +8,6 @@ change at the end (``heading_change_deg``) and the largest heading excursion dur
 
     .venv/bin/python experiments/heading_hold.py '{"heading_limit": 0.25}' '{"heading_limit": 0.4}'
     .venv/bin/python experiments/heading_hold.py '{"heading_gain": 0}' --seeds 4 5 6 7
-    .venv/bin/python experiments/heading_hold.py --pads facing   # the touch pads facing the floor
 """
 
 from __future__ import annotations
@@ -22,14 +21,14 @@ import numpy as np
 from icub_cpg.runs.sweep import run_many
 
 
-def _run(job: tuple[dict[str, Any], int, str]) -> tuple[float, float, float, bool, float]:
+def _run(job: tuple[dict[str, Any], int]) -> tuple[float, float, float, bool, float]:
     from icub_cpg.analysis.gait import diagonal_gaps
     from icub_cpg.behaviors.crawl import CrawlParams
     from icub_cpg.robot.icub import base_heading
     from icub_cpg.runs.crawl import crawl_once, summary
 
-    kw, seed, pads = job
-    rec, _ = crawl_once(CrawlParams(**kw), 60.0, seed=seed, pads=pads)
+    kw, seed = job
+    rec, _ = crawl_once(CrawlParams(**kw), 60.0, seed=seed)
     h = np.degrees(np.unwrap(base_heading(rec.arrays()["base_quat"])))
     h -= h[0]
     s = summary(rec)
@@ -44,12 +43,10 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("variants", nargs="*", help="JSON objects of CrawlParams changes")
     ap.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2, 3])
-    ap.add_argument("--pads", choices=("legacy", "facing"), default="legacy",
-                    help="touch pad build of the model (default: legacy)")  # fmt: skip
     args = ap.parse_args()
     variants = [{}] + [json.loads(v) for v in args.variants]
     seeds = args.seeds
-    jobs = [(v, s, args.pads) for v in variants for s in seeds]
+    jobs = [(v, s) for v in variants for s in seeds]
     res = iter(run_many(jobs, _run, label="heading hold"))
     for v in variants:
         rs = [next(res) for _ in seeds]

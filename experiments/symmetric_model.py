@@ -10,10 +10,11 @@ axes and link frames, checked at the all-fours posture), so the variants change 
   inertias made mirror-symmetric.
 
 Found (builder 7): the drift goes with the collision geometry, and the touch pads alone
-carry it.  ``sim.pads`` (legacy build) makes each pad's frame from (across, along, normal) with
-across = normal x along, a left-handed matrix, so the quaternion it becomes does not put
-the pad's face down; and on a capsule (the shins) the face is snapped to one of its
-arbitrary radial axes.  The two knee pads therefore sit differently on the two shins.
+carry it.  ``sim.pads`` then made each pad's frame from (across, along, normal) with
+across = normal x along, a left-handed matrix, so the quaternion it became did not put
+the pad's face down; and on a capsule (the shins) the face was snapped to one of its
+arbitrary radial axes.  The two knee pads therefore sat differently on the two shins.  That
+build is gone (the pads now face down, mirror images); on it, as built: -49, -16, -6, -25 deg.
 
     .venv/bin/python experiments/symmetric_model.py [--seeds 0 1 2 3]
 """

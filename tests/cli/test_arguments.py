@@ -29,7 +29,6 @@ BAD = [
     (["crawl", "--seed", "1.5"], "--seed:"),
     (["crawl", "--push", "200"], "--push: expected -100 to 100 N s, got 200"),
     (["crawl", "--touch-fault", "tail"], "--touch-fault: expected one of left-arm"),
-    (["crawl", "--pads", "sideways"], "--pads: expected one of legacy, facing"),
     (["crawl", "--randomize", "-3"], "--randomize: expected 0 to"),
     (["crawl", "--change", "x"], "--change:"),
     (["crawl", "--change", "5:stance=9"], "--change '5:stance=9': stance_s:"),

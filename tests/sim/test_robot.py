@@ -133,26 +133,19 @@ def test_kinematics_reuses_a_posture_but_follows_every_change() -> None:
         kin.point(q, "no_such_frame")
 
 
-@pytest.mark.parametrize("pads", ["sideways", ""])
-def test_a_bad_pad_build_is_refused_naming_the_option(pads: str) -> None:
-    with pytest.raises(ValueError, match=r"^pads:"):
-        SimRobot(pads=pads)
-
-
 def test_bad_command_shape_is_refused() -> None:
     with pytest.raises(ValueError, match=r"^targets:"):
         SimRobot().command(np.zeros(5))
 
 
-@pytest.mark.parametrize("pads", ["legacy", "facing"])
 @pytest.mark.parametrize("degrees", [0.0, 8.0])
-def test_the_ground_points_lie_on_the_floor_on_all_fours(degrees: float, pads: str) -> None:
-    # SimRobot.ground_points (the crawler's incline estimate uses them), for the pads the
-    # model was built with, once the robot has settled on all fours
+def test_the_ground_points_lie_on_the_floor_on_all_fours(degrees: float) -> None:
+    # SimRobot.ground_points (the crawler's incline estimate uses them), once the robot has
+    # settled on all fours
     from icub_cpg.sim.worlds import Slope, floor_normal
 
-    robot = SimRobot(world=Slope(degrees), seed=0, pads=pads)
-    assert robot.ground_points == GROUND_POINTS[pads]
+    robot = SimRobot(world=Slope(degrees), seed=0)
+    assert robot.ground_points == GROUND_POINTS
     reading = robot.read()
     m, d = robot.model, robot.data
     rot = d.xmat[m.body("root_link").id].reshape(3, 3)

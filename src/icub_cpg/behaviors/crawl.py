@@ -16,10 +16,13 @@ Manager:
 * Speed through the stance duration and the hip pitch amplitude (step length).  The shoulder
   amplitude follows from the hip amplitude through forward kinematics so that hands and knees
   cover the same distance (the seed's coherence rule).
-* Turning (``turn`` rad, positive = left): torso roll and the left/right amplitude ratio, both
-  ramped while crawling.  Uphill the torso roll turns the robot the other way, so its gain
-  follows the incline the crawler estimates from its kinematics, the base orientation and
-  which limbs touch the ground (:mod:`~icub_cpg.behaviors.incline`, ``roll_reversal_deg``).
+* Turning (``turn`` in [-1, 1], positive = left): the inner side's rhythm is scaled down about its
+  goal, through zero (stepping on the spot) to stepping backwards (turning on the spot), and the
+  torso roll moves; both ramped while crawling.  The oscillators keep equal amplitudes, so the
+  trot's couplings and Eq 16 act as when going straight.  Uphill the torso roll turns the robot
+  the other way, so its gain follows the incline the crawler estimates from its kinematics, the
+  base orientation and which limbs touch the ground (:mod:`~icub_cpg.behaviors.incline`,
+  ``roll_reversal_deg``).
 * Touch feedback (Eq 16) from the hand and knee pads, every control tick: at the end of
   stance a limb whose other diagonal pair is not on the ground waits (stop); a limb that lost
   contact late in stance swings now (fast); a limb that touches down in the second half of
@@ -48,10 +51,10 @@ from icub_cpg.behaviors.crawl_dofs import (
     OTHER_PAIR,
     PITCH,
     PITCH_SLICE,
+    SIDE_OF,
     SIDES,
     SIGN,
     SLAVE_DOF_ARRAY,
-    SLAVE_DOFS,
     SLAVE_LIFT,
     SLAVE_LIMB_ARRAY,
     SLAVE_LIMBS,
@@ -99,7 +102,7 @@ TURN_START_S = 3.0
 TURN_RAMP_S = 2.0
 """... and grows to its full value over this time (s)."""
 TURN_STEP = 2
-"""Decimals of the turn input (0.01 rad): the steering is re-sent only on a change that big."""
+"""Decimals of the turn input (0.01): the steering is re-sent only on a change that big."""
 SELF_CHECK_S = 0.3
 """The pads are checked for load during the first 0.3 s of a crawl, before the rhythm grows."""
 _TWO_PI = 2.0 * math.pi
@@ -127,6 +130,9 @@ START_ORBIT = 0.1
 """The rhythms start on an orbit of this share of their amplitude: the output barely moves."""
 START_Z = 1e-9
 """Added to each start ``z``, so that no oscillator starts exactly on its x axis."""
+SIDE_SLEW_PER_S = 2.0
+"""Fastest change of a side's step scale (per s): a full turn's scale reaches 0 from 1 in 0.5 s,
+moving a joint target at most 0.02 amplitude per 10 ms tick."""
 FD_STEP = 1e-3
 """Step (rad) of the finite differences of the coherence rule."""
 
@@ -138,39 +144,49 @@ def heading(quat: np.ndarray) -> float:
     return math.atan2(-(2.0 * (x * y + w * z)), -(1.0 - 2.0 * (y * y + z * z)))
 
 
-Steering = tuple[tuple[float, ...], tuple[float, ...], float, tuple[float, ...]]
-"""What a turn input sets: the four pitch ``mu``, the Eq 15 gains, the torso roll goal (rad)
-and the four pitch amplitudes (rad)."""
+Floats = tuple[float, ...]
+Steering = tuple[Floats, Floats, float, Floats, tuple[float, float]]
+"""What a turn input sets: the four pitch ``mu``, the Eq 15 gains, the torso roll goal (rad),
+the four pitch amplitudes (rad) and the (left, right) step scales."""
+
+
+def side_scales(turn: float, turn_side_gain: float) -> tuple[float, float]:
+    """The (left, right) step scales at turn input ``turn`` (in [-1, 1], positive = left): the
+    inner side's step is scaled by ``1 - turn_side_gain * |turn|`` (negative: that side steps
+    backwards), the outer side's stays 1."""
+    inner = 1.0 - turn_side_gain * abs(turn)
+    return (inner, 1.0) if turn > 0 else (1.0, inner)
 
 
 @lru_cache(maxsize=TURN_CACHE_SIZE)
 def steering(
     amp_hip: float,
     lift: tuple[float, ...],
-    turn_ratio_gain: float,
+    turn_side_gain: float,
     turn_roll_gain: float,
     turn: float,
     roll_share: float,
     shoulder_ratio: float,
     roll0: float,
 ) -> Steering:
-    """The amplitudes, Eq 15 gains and torso roll goal at turn input ``turn`` (rad), for a hip
-    amplitude ``amp_hip`` (rad), the mid-swing lifts ``lift`` (rad, in ``SLAVE_LIFT`` order),
-    the ``CrawlParams`` turn gains, the torso roll's gain scaled by ``roll_share``, the
-    shoulder/hip amplitude ratio ``shoulder_ratio`` and the torso roll's posture goal ``roll0``
-    (rad).  Pure, so memoised: the heading hold's turn moves on a 0.01 rad grid and comes back
-    to the same values."""
-    ratio = 1.0 - turn_ratio_gain * turn  # left / right step-length ratio
-    left, right = 2.0 * ratio / (1.0 + ratio), 2.0 / (1.0 + ratio)
+    """The amplitudes, Eq 15 gains, torso roll goal and side step scales at turn input
+    ``turn`` (in [-1, 1]), for a hip amplitude ``amp_hip`` (rad), the mid-swing lifts ``lift``
+    (rad, in ``SLAVE_LIFT`` order), the ``CrawlParams`` turn gains, the torso roll's gain
+    scaled by ``roll_share``, the shoulder/hip amplitude ratio ``shoulder_ratio`` and the torso
+    roll's posture goal ``roll0`` (rad).  The oscillators keep one amplitude on both sides (so
+    the Table 1 couplings see equal amplitudes and the trot's timing holds); the turn scales
+    each side's rhythmic output about its goal (:func:`side_scales`).  Pure, so memoised: the
+    heading hold's turn moves on a 0.01 grid and comes back to the same values."""
     sr = shoulder_ratio  # pitch amplitudes
-    amps = [sr * left * amp_hip, sr * right * amp_hip, left * amp_hip, right * amp_hip]
+    amps = [sr * amp_hip, sr * amp_hip, amp_hip, amp_hip]
     mu4 = tuple(a * a if a > MIN_AMPLITUDE else MU_OFF for a in amps)
     # Eq 15 weights from the lift wanted at mid-swing: arms lift shoulder roll and elbow with
     # their shoulder pitch, legs the hip roll with their hip pitch
     gains = tuple(g / max(amps[k], LIFT_AMPLITUDE_FLOOR)
                   for g, k in zip(lift, SLAVE_LIMBS, strict=True))  # fmt: skip
     roll = roll0 + turn_roll_gain * roll_share * turn
-    return mu4, gains, roll, tuple(math.sqrt(max(m, 0.0)) for m in mu4)
+    amps_out = tuple(math.sqrt(max(m, 0.0)) for m in mu4)
+    return mu4, gains, roll, amps_out, side_scales(turn, turn_side_gain)
 
 
 class Crawler:
@@ -203,6 +219,9 @@ class Crawler:
         self._lifted = [False] * N_LIMBS  # has left the ground during this swing
         self._landed = [False] * N_LIMBS  # has been on the ground during this stance
         self._amp: Sequence[float] = (0.0,) * N_LIMBS  # pitch amplitudes now
+        self._side_target = (1.0, 1.0)  # (left, right) step scales the turn asks for
+        self.side_scale = [1.0, 1.0]
+        """The (left, right) step scales now: they follow the turn's at ``SIDE_SLEW_PER_S``."""
         self.shoulder_ratio = SHOULDER_RATIO
         self.log: dict[str, list] = {"t": [], "x": [], "z": [], "mode": [], "contact": []}
         self._t0: float | None = None
@@ -330,13 +349,11 @@ class Crawler:
         if p is not self._inputs_of:  # what the turn does not change, once per new inputs
             self._inputs_of = p
             self._lift = tuple(getattr(p, name) for name in SLAVE_LIFT)
-        mu4, gains, roll, self._amp = steering(
-            p.step_amplitude * max(self._ramp, RAMP_FLOOR), self._lift, p.turn_ratio_gain,
+        mu4, gains, roll, self._amp, self._side_target = steering(
+            p.step_amplitude * max(self._ramp, RAMP_FLOOR), self._lift, p.turn_side_gain,
             p.turn_roll_gain, turn, self.roll_scale, self.shoulder_ratio, self._roll0,
         )  # fmt: skip
-        if steer:
-            self.mp.set_dofs(STEER_DOFS, mu=mu4)
-            self.mp.set_dofs(SLAVE_DOFS, slave_gain=gains)
+        if steer:  # the amplitudes and Eq 15 gains do not depend on the turn
             self.mp.set_dofs(TORSO_ROLL_DOFS, goal=[roll], restart=restart)
             return
         n = len(CRAWL_DOFS)
@@ -399,7 +416,7 @@ class Crawler:
                 self._err_int = min(max(self._err_int, -limit / k_int), limit / k_int)
                 u -= k_int * self._err_int
             turn = min(max(u, -limit), limit)
-            turn = round(turn, TURN_STEP)  # re-send only on a 0.01 rad change
+            turn = round(turn, TURN_STEP)  # re-send only on a 0.01 change
         else:  # a commanded turn is eased in once the gait runs (TURN_START_S, TURN_RAMP_S)
             ease = min(1.0, max(0.0, (t - TURN_START_S) / TURN_RAMP_S))
             turn = round(p.turn * ease, TURN_STEP)
@@ -483,6 +500,16 @@ class Crawler:
             mp.transition_dofs(STEER_DOFS, modes)  # the other DoFs never leave NONE
             self._sent_modes = modes
         out = mp.step()
+        # steering: each side's rhythm scaled about its goal (negative: it steps backwards),
+        # the scales slewed so that no joint target jumps
+        side, want, step = self.side_scale, self._side_target, SIDE_SLEW_PER_S * dt
+        if side[0] != want[0] or side[1] != want[1]:
+            for k in (0, 1):
+                side[k] += min(max(want[k] - side[k], -step), step)
+        if side[0] != 1.0 or side[1] != 1.0:
+            y = self._y
+            for limb, i in enumerate(PITCH):
+                out[i] = y[i] + side[SIDE_OF[limb]] * (out[i] - y[i])
         targets = self.posture.copy()
         targets[self.dof_index] = SIGN * out
         lg = self.log

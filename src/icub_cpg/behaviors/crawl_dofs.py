@@ -66,6 +66,8 @@ OTHER_PAIR = {
 """Limb -> the limbs of the other diagonal pair (LIMBS indices)."""
 START_PHASE = tuple(0.0 if limb in DIAGONALS[0] else 0.5 for limb in LIMBS)
 """Start phases (cycles): the first diagonal pair enters swing, the other stance (a trot)."""
+SIDE_OF = tuple(0 if limb.startswith("left") else 1 for limb in LIMBS)
+"""Each limb's side (0 left, 1 right), in LIMBS order: the steering scales a side's steps."""
 SIDES = tuple(
     (LIMBS.index(f"{side}_arm"), LIMBS.index(f"{side}_leg")) for side in ("left", "right")
 )

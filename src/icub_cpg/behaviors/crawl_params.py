@@ -45,8 +45,9 @@ class CrawlParams:
     step_amplitude: float = _default("step_amplitude")
     """Hip pitch amplitude (rad), in [0, 0.45]: the step length."""
     turn: float = _default("turn")
-    """Turning input (rad), in [-0.5, 0.5], positive turns left: torso roll and left/right
-    step-length ratio."""
+    """Turning input, in [-1, 1], positive turns left: 0 straight, 1 the hardest turn (the
+    inner side steps ``1 - turn_side_gain`` of its step, i.e. backwards for a gain above 1),
+    with the torso roll (``turn_roll_gain``)."""
     feedback: bool = _default("feedback")
     """Close the loop on touch (Eq 16)."""
     lift_elbow: float = _default("lift_elbow")
@@ -66,13 +67,12 @@ class CrawlParams:
     """Arm lead taken off (cycles per s of stance), in [0, 2], for each second of stance
     beyond ``ARM_LEAD_STANCE_S`` (0: one lead for every speed).  Non-zero holds the trot at
     long stances, but the hands then no longer swing first there."""
-    turn_ratio_gain: float = _default("turn_ratio_gain")
-    """Relative step-length change per rad of turn, in [-1.9, 1.9]: the left/right ratio is
-    ``1 - gain * turn``.  Negative: a left turn lengthens the left step (the sign that turns
-    this gait the commanded way)."""
+    turn_side_gain: float = _default("turn_side_gain")
+    """Share of the inner side's step taken off per unit of turn, in [0, 2]: at turn input
+    ``u`` the inner side's rhythmic output is scaled by ``1 - gain * |u|`` about its goal
+    (below 0 it steps backwards), the outer side's stays whole."""
     turn_roll_gain: float = _default("turn_roll_gain")
-    """Torso roll (rad) per rad of turn on level ground, in [-2, 2].  Negative: in the
-    all-fours posture a positive torso roll turns the robot right.  Uphill it is scaled
+    """Torso roll (rad) per unit of turn on level ground, in [-1, 1].  Uphill it is scaled
     (``roll_reversal_deg``)."""
     roll_reversal_deg: float = _default("roll_reversal_deg")
     """Uphill incline (deg) at which the torso roll stops steering: 0 (the schedule off) or
@@ -84,18 +84,18 @@ class CrawlParams:
     """Time (s), in [0, 30], over which the step amplitude grows from 0 when crawling starts
     (0: full amplitude at once)."""
     heading_gain: float = _default("heading_gain")
-    """With ``turn = 0``: turn input per rad of heading error (heading hold), in [0, 5];
+    """With ``turn = 0``: turn input per rad of heading error (heading hold), in [0, 10];
     0 disables the hold."""
     heading_integral_s: float = _default("heading_integral_s")
     """Integral time (s) of the heading hold, in [0, 600] (0: proportional only).  The
     integral learns the input that cancels the gait's steady drift; the integral term alone
     is held within ``heading_limit`` (anti-windup)."""
     heading_limit: float = _default("heading_limit")
-    """Largest turn input (rad) the heading hold may use, in [0, 0.5]; it must exceed the
-    input that cancels the gait's own drift (about 0.13 rad)."""
+    """Largest turn input the heading hold may use, in [0, 1]; it must exceed the input that
+    cancels the gait's own drift."""
     heading_limit_fault: float = _default("heading_limit_fault")
-    """The heading hold's limit (rad), in [0, 0.5], while a touch pad is distrusted (a sensor
-    fault); the hold then also drops its integral."""
+    """The heading hold's limit, in [0, 1], while a touch pad is distrusted (a sensor fault);
+    the hold then also drops its integral."""
     heading_restart: bool = _default("heading_restart")
     """True: each heading correction is a new discrete movement of the torso roll (Eq 3's go
     command restarts, so corrections lag); False: the goal moves without a restart."""
@@ -131,25 +131,25 @@ class CrawlParams:
         _check("stance_s", self.stance_s, 0.2, 5.0)
         _check("swing_s", self.swing_s, 0.15, 2.0)
         _check("step_amplitude", self.step_amplitude, 0.0, 0.45)
-        _check("turn", self.turn, -0.5, 0.5)
+        _check("turn", self.turn, -1.0, 1.0)
         _check("lift_elbow", self.lift_elbow, 0.0, 1.2)
         _check("lift_shoulder_roll", self.lift_shoulder_roll, 0.0, 0.8)
         _check("lift_hip_roll", self.lift_hip_roll, -0.8, 0.8)
         _check("coupling", self.coupling, 0.0, 3.0)
         _check("arm_lead", self.arm_lead, -0.3, 0.3)
         _check("arm_lead_slope", self.arm_lead_slope, 0.0, 2.0)
-        _check("turn_ratio_gain", self.turn_ratio_gain, -1.9, 1.9)
-        _check("turn_roll_gain", self.turn_roll_gain, -2.0, 2.0)
+        _check("turn_side_gain", self.turn_side_gain, 0.0, 2.0)
+        _check("turn_roll_gain", self.turn_roll_gain, -1.0, 1.0)
         _check("max_stop_s", self.max_stop_s, 0.0, 5.0)
         _check("level_max_stop_s", self.level_max_stop_s, 0.0, 5.0)
         _check("touchdown_from", self.touchdown_from, 0.0, 0.5)
         _check("fast_force", self.fast_force, 0.0, 2000.0)
         _check("hopf_rate", self.hopf_rate, 0.1, 5000.0)
         _check("ramp_s", self.ramp_s, 0.0, 30.0)
-        _check("heading_gain", self.heading_gain, 0.0, 5.0)
-        _check("heading_limit", self.heading_limit, 0.0, 0.5)
+        _check("heading_gain", self.heading_gain, 0.0, 10.0)
+        _check("heading_limit", self.heading_limit, 0.0, 1.0)
         _check("heading_integral_s", self.heading_integral_s, 0.0, 600.0)
-        _check("heading_limit_fault", self.heading_limit_fault, 0.0, 0.5)
+        _check("heading_limit_fault", self.heading_limit_fault, 0.0, 1.0)
         _check("contact_on_n", self.contact_on_n, 0.1, 500.0)
         _check("contact_off_n", self.contact_off_n, 0.0, self.contact_on_n)
         _check("roll_reversal_deg", self.roll_reversal_deg, 0.0, 30.0)

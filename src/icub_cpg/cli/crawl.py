@@ -114,7 +114,7 @@ def cmd_crawl(args: argparse.Namespace) -> dict[str, Any]:
     from icub_cpg.runs.crawl import crawl_once, summary
 
     rec, crawler = crawl_once(params, args.duration, world=world, model=args.model,
-                              pads=args.pads, seed=args.seed, randomize=args.randomize,
+                              seed=args.seed, randomize=args.randomize,
                               push_ns=args.push, touch_fault=args.touch_fault, video=video,
                               progress=None if args.json else "crawl",
                               changes=changes)  # fmt: skip
@@ -154,7 +154,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``crawl`` command."""
     from icub_cpg.behaviors.crawl import CrawlParams
     from icub_cpg.robot.icub import LIMBS
-    from icub_cpg.sim.pads import PAD_MODES
 
     d = CrawlParams()
     p = sub.add_parser("crawl", help="crawl on all fours with the closed-loop trot (seed Sec. 4)")
@@ -167,17 +166,17 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--step-amplitude", type=float,
                    help=f"hip pitch amplitude in rad, 0 to 0.45 "
                         f"(default {d.step_amplitude:g})")  # fmt: skip
-    p.add_argument("--turn", type=float,
-                   help=f"turning input in rad, -0.5 to 0.5, positive turns left "
-                        f"(default {d.turn:g})")  # fmt: skip
+    p.add_argument(
+        "--turn",
+        type=float,
+        help=f"turning input, -1 to 1, positive turns left: 0 straight, 1 the "
+        f"hardest turn (the inner side steps backwards) (default {d.turn:g})",
+    )
     p.add_argument("--slope", type=number(-MAX_SLOPE_DEG, MAX_SLOPE_DEG, "deg"), default=0.0,
                    help=f"floor slope in deg, -{MAX_SLOPE_DEG:g} to {MAX_SLOPE_DEG:g}, "
                         "uphill > 0 (default 0)")  # fmt: skip
     p.add_argument("--no-feedback", action="store_true", help="open loop: no touch feedback")
     p.add_argument("--model", type=model, default=DEFAULT_MODEL, help=model_help())
-    p.add_argument("--pads", type=name(PAD_MODES), default="legacy",
-                   help="touch-pad build: legacy (the gait was tuned on it) or facing (pads "
-                        "facing the floor, the same on both sides) (default legacy)")  # fmt: skip
     add_seed(p)
     p.add_argument("--randomize", metavar="SEED", type=integer(0, 2**32 - 1),
                    help="run on randomized physics drawn from SEED, 0 to 4294967295: friction "

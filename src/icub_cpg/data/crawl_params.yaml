@@ -14,14 +14,14 @@ values:
   coupling: 1.044
   arm_lead: 0.189
   arm_lead_slope: 0.0
-  turn_ratio_gain: -0.176
-  turn_roll_gain: -0.737
+  turn_side_gain: 1.5
+  turn_roll_gain: 0.0
   roll_reversal_deg: 3.8
   ramp_s: 0.0
-  heading_gain: 0.524
+  heading_gain: 1.0
   heading_integral_s: 15.0
-  heading_limit: 0.25
-  heading_limit_fault: 0.131
+  heading_limit: 0.3
+  heading_limit_fault: 0.15
   heading_restart: false
   swing_end_stop: true
   fast_force: 200.0
@@ -35,7 +35,7 @@ values:
 
 provenance:
   - values: [stance_s, swing_s, step_amplitude, lift_elbow, lift_shoulder_roll, lift_hip_roll,
-             coupling, arm_lead, turn_ratio_gain, turn_roll_gain, heading_gain]
+             coupling, arm_lead]
     command: >-
       Exact command lines not recorded.  A random search over these parameters together with
       the all-fours posture (postures.yaml), of the kind experiments/gait_search.py performs
@@ -55,7 +55,7 @@ provenance:
       heading +0.5 deg.  The steering gains' signs were checked with
       experiments/steering_sign.py (added in commit 4a148c7).
     commit: "862650c 'Crawl: level-arc all-fours posture and a searched gait; steering gains of the measured sign'"
-  - values: [heading_integral_s, heading_limit, heading_limit_fault]
+  - values: [heading_integral_s]
     command: >-
       experiments/heading_hold.py with variants of these fields (exact variant list not
       recorded); --touch-fault runs for the fault limit (exact command not recorded).
@@ -114,6 +114,14 @@ provenance:
       Not a tuned value: 0 keeps the hands swinging first at every speed.  The measured slope
       (0.233 cycle per s) holds the trot at long stances; see the log.
     commit: "d40dd03 'speed changes while crawling: crawl_once(changes=...) and icub-cpg crawl --change T:NAME=VALUE'"
+  - values: [turn_side_gain, turn_roll_gain, heading_gain, heading_limit, heading_limit_fault]
+    command: >-
+      Set by hand with the side-scaled steering (experiments/steering_scan.py), not searched:
+      a side scale of -0.5 turned fastest in a scan of scales -1 to 1 (seed 0, 20 s).
+    seeds: "0"
+    date: "2026-12-17"
+    objective: not tuned
+    commit: "the commit that brought the side-scaled steering"
   - values: [fast_force]
     command: not tuned; the 2010 crawling code's F (the network default, cpg.primitives.DEFAULTS)
     seeds: none

@@ -33,7 +33,6 @@ def crawl_once(
     duration: float,
     world: World | None = None,
     model: str = DEFAULT_MODEL,
-    pads: str = "legacy",
     seed: int = 0,
     push_ns: float = 0.0,
     touch_fault: str | None = None,
@@ -47,8 +46,7 @@ def crawl_once(
     """Crawl in simulation for ``duration`` s (or until the robot falls, :data:`CRAWL_FALL`);
     returns the episode and the crawler (its oscillator log).
 
-    ``world``: flat floor when None; ``pads``: the touch-pad build (``legacy`` or ``facing``,
-    :mod:`icub_cpg.sim.pads`); ``seed``: the start posture's joint noise; ``push_ns``: a
+    ``world``: flat floor when None; ``seed``: the start posture's joint noise; ``push_ns``: a
     lateral impulse (N s, world +y) at mid-run; ``touch_fault``: a limb whose pad reads no
     contact; ``video``: an MP4 to record (a warning on stderr when no renderer works);
     ``changes``: see :data:`ParamChanges`, each checked before the run starts (a time outside
@@ -66,7 +64,6 @@ def crawl_once(
     robot = SimRobot(
         world=world,
         model=model,
-        pads=pads,
         seed=seed,
         posture_joints=posture,
         edit_model=edit_model,

@@ -24,8 +24,7 @@ R = TypeVar("R")
 class CrawlJob:
     """One crawl of a sweep: ``CrawlParams`` changes from the defaults, the start seed, the
     duration (s), the floor slope (deg, uphill > 0), a faulty pad's limb, a mid-run lateral
-    push (N s), the touch-pad build (``legacy`` or ``facing``), a seed of randomized physics
-    (None: nominal)."""
+    push (N s), a seed of randomized physics (None: nominal)."""
 
     params: dict[str, Any] = field(default_factory=dict)
     seed: int = 0
@@ -33,7 +32,6 @@ class CrawlJob:
     slope_deg: float = 0.0
     touch_fault: str | None = None
     push_ns: float = 0.0
-    pads: str = "legacy"
     randomize: int | None = None
 
 
@@ -45,7 +43,7 @@ def crawl_job(job: CrawlJob) -> dict[str, Any]:
 
     world = Slope(job.slope_deg) if job.slope_deg else Flat()
     ep, _ = crawl_once(CrawlParams(**job.params), job.duration, world=world, seed=job.seed,
-                       touch_fault=job.touch_fault, push_ns=job.push_ns, pads=job.pads,
+                       touch_fault=job.touch_fault, push_ns=job.push_ns,
                        randomize=job.randomize)  # fmt: skip
     return {"params": job.params, "seed": job.seed, "slope": job.slope_deg,
             "touch_fault": job.touch_fault, "push_ns": job.push_ns, "randomize": job.randomize,

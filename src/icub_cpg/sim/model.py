@@ -52,12 +52,11 @@ above), noslip (stops creep too but costs ~40 %).
 * Collision: one primitive per link fitted to the link's collision mesh, the URDF foot-sole
   boxes kept, self-contacts of near or overlapping bodies excluded (``sim.collision``).
   Meshes remain as visual geoms (group 1), primitives are in group 3.
-* Touch pads: a box on each palm and on the front of each shin, built ``legacy`` (the default,
-  the crawl's gains were tuned on it; not facing the floor) or ``facing`` (``pads``;
-  ``sim.pads``).  The model has no MuJoCo ``touch`` sensors: :class:`TouchReader` reports as
-  each limb's touch the ground reaction of the whole hand or shin, pad included, because in
-  the crawling posture a loaded hand also meets the ground with its edge, where a pad-sized
-  touch sensor read 0 N (earlier builds had one).
+* Touch pads: a box on each palm and on the front of each shin, facing the floor on all fours,
+  mirror images left and right (``sim.pads``).  The model has no MuJoCo ``touch`` sensors:
+  :class:`TouchReader` reports as each limb's touch the ground reaction of the whole hand or shin,
+  pad included, because in the crawling posture a loaded hand also meets the ground with its edge,
+  where a pad-sized touch sensor read 0 N (earlier builds had one).
 * Cameras: the URDF has no eye links (``head_without_eyes`` configuration), so ``left_eye`` and
   ``right_eye`` are attached to the ``head`` link, 0.034 m left/right of the mid-plane (iCub eye
   baseline 68 mm), 0.10 m above the head frame origin, just in front of the face, looking
@@ -88,10 +87,8 @@ from icub_cpg.sim.collision import add_self_exclusions, replace_meshes
 from icub_cpg.sim.pads import (
     ALL_FOURS_ROOT_QUAT,
     GROUND_POINTS,
-    PAD_MODES,
     PAD_REFERENCE_POSTURE,
     add_pads,
-    check_pads,
 )
 
 __all__ = [
@@ -101,7 +98,6 @@ __all__ = [
     "GROUND_POINTS",
     "JOINT_NAMES",
     "LIMBS",
-    "PAD_MODES",
     "PAD_REFERENCE_POSTURE",
     "ModelInfo",
     "TouchReader",
@@ -233,7 +229,7 @@ def _prune_frames(spec: mujoco.MjSpec) -> int:
     return removed
 
 
-def _build_spec(name: str, pads: str = "legacy") -> tuple[mujoco.MjSpec, dict]:
+def _build_spec(name: str) -> tuple[mujoco.MjSpec, dict]:
     urdf = urdf_path(name)
     limits = _urdf_limits(name)
     spec = _base_spec(urdf)
@@ -257,7 +253,7 @@ def _build_spec(name: str, pads: str = "legacy") -> tuple[mujoco.MjSpec, dict]:
         a.forcerange = [-frc, frc]
         a.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
 
-    add_pads(spec, pads)
+    add_pads(spec)
 
     # --- cameras on the head (forward = +z_head, up = +y_head, left = +x_head)
     head = spec.body("head")
@@ -298,9 +294,8 @@ def _build_spec(name: str, pads: str = "legacy") -> tuple[mujoco.MjSpec, dict]:
 _BUILDERS = (_collision, _pads, _util)  # besides this file: the sources a model is built by
 
 
-def _cache_key(name: str, pads: str) -> str:
+def _cache_key(name: str) -> str:
     h = hashlib.sha256()
-    h.update(pads.encode())
     h.update(urdf_path(name).read_bytes())
     h.update(str(urdf_path(name)).encode())
     h.update(BUILDER_VERSION.encode())
@@ -311,37 +306,31 @@ def _cache_key(name: str, pads: str) -> str:
     return h.hexdigest()[:16]
 
 
-def model_key(name: str, pads: str = "legacy") -> str:
-    """Cache key of the robot model ``name`` with the ``pads`` build (changes with URDF,
-    builder and MuJoCo version)."""
+def model_key(name: str) -> str:
+    """Cache key of the robot model ``name`` (changes with URDF, builder and MuJoCo
+    version)."""
     if not re.fullmatch(r"[A-Za-z0-9_\-]+", name):
         raise ValueError(f"bad robot name {name!r}")
-    return _cache_key(name, check_pads(pads))
+    return _cache_key(name)
 
 
-def robot_spec(name: str = "iCubGazeboV2_5", pads: str = "legacy") -> mujoco.MjSpec:
+def robot_spec(name: str = "iCubGazeboV2_5") -> mujoco.MjSpec:
     """Editable ``MjSpec`` of the robot (plus floor), e.g. to add world elements.
 
     Loaded from the cached MJCF written by ``build_model`` (built first if missing).
     """
-    key = model_key(name, pads)
+    key = model_key(name)
     xml = cache_dir() / f"{name}-{key}.xml"
     if not xml.exists():
-        build_model(name, pads)
+        build_model(name)
     if xml.exists():
         return mujoco.MjSpec.from_string(xml.read_text())
-    return _build_spec(name, pads)[0]
+    return _build_spec(name)[0]
 
 
-def build_model(
-    name: str = "iCubGazeboV2_5", pads: str = "legacy", *, use_cache: bool = True
-) -> mujoco.MjModel:
-    """Return the MuJoCo model of the iCub ``name`` (an ``icub-models`` robot name).
-
-    ``pads``: how the touch pads are built, ``legacy`` (the default, the one the crawl's gains
-    were tuned on) or ``facing`` (``sim.pads``); ``ValueError`` naming ``pads`` otherwise.
-    """
-    key = model_key(name, pads)
+def build_model(name: str = "iCubGazeboV2_5", *, use_cache: bool = True) -> mujoco.MjModel:
+    """Return the MuJoCo model of the iCub ``name`` (an ``icub-models`` robot name)."""
+    key = model_key(name)
     cdir = cache_dir()
     mjb = cdir / f"{name}-{key}.mjb"
     if use_cache and mjb.exists():
@@ -349,7 +338,7 @@ def build_model(
             return mujoco.MjModel.from_binary_path(str(mjb))
         except Exception:  # corrupt cache: rebuild
             pass
-    spec, _ = _build_spec(name, pads)
+    spec, _ = _build_spec(name)
     model = spec.compile()
     if use_cache:
         cdir.mkdir(parents=True, exist_ok=True)

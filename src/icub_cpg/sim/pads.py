@@ -4,16 +4,11 @@ A pad is a collision box on ``l_hand``/``r_hand`` (``HAND_PAD_SIZE``) and on
 ``l_lower_leg``/``r_lower_leg`` below the knee (``KNEE_PAD_SIZE``), fixed to the body: it is
 placed once, on the side of the hand or shin that points down in ``PAD_REFERENCE_POSTURE``
 (the 2010 crawling code's all-fours posture), whatever posture the robot is later put in.
-Two builds (``pads``, an option of ``build_model``):
-
-* ``legacy`` (the default; the crawl's gains were tuned on it): the pad frame is built
-  left-handed (across = normal x along), so the quaternion it becomes turns the pads 58-75
-  deg away from facing the floor, and on the shins' capsules the face is snapped to one of
-  two arbitrary radial axes, so the knee pads differ between the legs; this asymmetry is the
-  crawl's right drift (``experiments/symmetric_model.py``).
-* ``facing``: each pad in a right-handed frame, on the side that points down, the same on both
-  sides (on a capsule: the radial direction nearest to down).  The gait needs a new search on
-  it (README).
+Each pad lies in a right-handed frame (across, along, normal), on the side that points down,
+mirror images left and right (on a capsule, the shins: the radial direction nearest to down).
+An earlier build put the pad frames in a left-handed frame, 58-75 deg off the floor and
+differently on the two shins; that asymmetry made the crawl drift right
+(``experiments/symmetric_model.py``; docs/results/lab-log.md).
 
 The model has no MuJoCo ``touch`` sensors: the Robot backend reports as each limb's touch the
 ground reaction of the whole hand or shin, pad included (``sim.model.TouchReader``).
@@ -30,13 +25,10 @@ __all__ = [
     "ALL_FOURS_ROOT_QUAT",
     "GROUND_POINTS",
     "PAD_BODY",
-    "PAD_MODES",
     "PAD_REFERENCE_POSTURE",
     "add_pads",
-    "check_pads",
 ]
 
-PAD_MODES = ("legacy", "facing")
 PAD_BODY = {
     "left_arm": "l_hand", "right_arm": "r_hand",
     "left_leg": "l_lower_leg", "right_leg": "r_lower_leg",
@@ -47,26 +39,17 @@ KNEE_PAD_SIZE = (0.02, 0.17)  # across shin, along shin [m]
 PAD_THICKNESS = 0.01
 PAD_SINK = 0.002  # a pad's inner face lies this far inside its link's primitive [m]: no gap
 PAD_RGBA = (0.2, 0.6, 1.0, 1.0)
-GROUND_POINTS: dict[str, dict[str, tuple[str, tuple[float, float, float]]]] = {
-    "legacy": {
-        "left_arm": ("l_hand", (0.188, -0.009, 0.049)),
-        "right_arm": ("r_hand", (-0.189, -0.009, 0.046)),
-        "left_leg": ("l_lower_leg", (0.148, 0.012, -0.066)),
-        "right_leg": ("r_lower_leg", (0.146, -0.030, -0.065)),
-    },
-    "facing": {
-        "left_arm": ("l_hand", (0.167, -0.010, 0.012)),
-        "right_arm": ("r_hand", (-0.164, -0.013, 0.020)),
-        "left_leg": ("l_lower_leg", (0.072, -0.019, 0.019)),
-        "right_leg": ("r_lower_leg", (0.071, 0.021, 0.019)),
-    },
+GROUND_POINTS: dict[str, tuple[str, tuple[float, float, float]]] = {
+    "left_arm": ("l_hand", (0.167, -0.010, 0.012)),
+    "right_arm": ("r_hand", (-0.164, -0.013, 0.020)),
+    "left_leg": ("l_lower_leg", (0.072, -0.019, 0.019)),
+    "right_leg": ("r_lower_leg", (0.071, 0.021, 0.019)),
 }
-"""Where each limb meets the ground on all fours, for each pad build: a frame and a point (m)
-in it (``SimRobot.ground_points``).  Measured: the mean position of the floor contacts of
-each hand and shin in its link's frame, default crawl, 20 s, seed 0, on the flat and on an
-8 deg slope (the two agree within 7 mm, the facing pads' right hand within 13 mm).  The
-crawler uses them, with the kinematics and the base orientation, to estimate the incline it
-crawls on."""
+"""Where each limb meets the ground on all fours: a frame and a point (m) in it
+(``SimRobot.ground_points``).  Measured: the mean position of the floor contacts of each hand
+and shin in its link's frame, the crawl of commit c25e871, 20 s, seed 0, on the flat and on an 8
+deg slope (the two agree within 7 mm, the right hand within 13 mm).  The crawler uses them, with
+the kinematics and the base orientation, to estimate the incline it crawls on."""
 
 # The posture (rad) in which the pads are placed on the faces that point down.
 PAD_REFERENCE_POSTURE: dict[str, float] = {
@@ -82,17 +65,9 @@ PAD_REFERENCE_POSTURE: dict[str, float] = {
 ALL_FOURS_ROOT_QUAT = (0.0, np.sqrt(0.5), 0.0, np.sqrt(0.5))
 
 
-def check_pads(pads: str) -> str:
-    """``pads`` if it names a pad build (``PAD_MODES``); ``ValueError`` naming ``pads`` else."""
-    if pads not in PAD_MODES:
-        raise ValueError(f"pads: expected one of {', '.join(PAD_MODES)}, got {pads!r}")
-    return pads
-
-
-def add_pads(spec: mujoco.MjSpec, pads: str = "legacy") -> None:
+def add_pads(spec: mujoco.MjSpec) -> None:
     """Add the four touch pads ``pad_<limb>`` to ``spec`` (its ``<body>_col`` primitives
-    fitted), built the ``pads`` way (``legacy`` or ``facing``, see the module docstring)."""
-    facing = check_pads(pads) == "facing"
+    fitted), facing down in ``PAD_REFERENCE_POSTURE`` (see the module docstring)."""
     model1 = spec.compile()
     data1 = mujoco.MjData(model1)
     set_qpos(model1, data1, PAD_REFERENCE_POSTURE, ALL_FOURS_ROOT_QUAT)
@@ -112,7 +87,7 @@ def add_pads(spec: mujoco.MjSpec, pads: str = "legacy") -> None:
         local_down = gmat.T @ down  # in primitive frame
         across, along = HAND_PAD_SIZE if limb.endswith("arm") else KNEE_PAD_SIZE
         capsule = model1.geom_type[cg] == mujoco.mjtGeom.mjGEOM_CAPSULE
-        if facing and capsule:
+        if capsule:
             # a capsule (the shins) has no faces: the pad lies on the side that points down,
             # i.e. world down with its component along the capsule axis (geom z) removed
             radial = np.array([local_down[0], local_down[1], 0.0])
@@ -130,10 +105,7 @@ def add_pads(spec: mujoco.MjSpec, pads: str = "legacy") -> None:
             along_dir = -along_dir
         shift = max(half_ext[along_ax] - along / 2, 0.0)
         center = gpos + normal * depth + along_dir * shift
-        if facing:  # (across, along, normal) right-handed: the pad's z is its normal
-            across_dir = np.cross(along_dir, normal)
-        else:  # the original, left-handed frame (see the module docstring)
-            across_dir = np.cross(normal, along_dir)
+        across_dir = np.cross(along_dir, normal)  # (across, along, normal) right-handed
         pad_rot = np.column_stack([across_dir, along_dir, normal])
         pquat = mat2quat(pad_rot)
         pad_center = center + normal * (PAD_THICKNESS / 2 - PAD_SINK)

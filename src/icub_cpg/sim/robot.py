@@ -21,7 +21,7 @@ from icub_cpg.sim.drums import PEDAL_SIZE, marker_offset, marker_size, move_drum
 from icub_cpg.sim.floor import floor_normal
 from icub_cpg.sim.kinematics import SimKinematics
 from icub_cpg.sim.model import TIMESTEP, ModelInfo, TouchReader
-from icub_cpg.sim.pads import GROUND_POINTS, check_pads
+from icub_cpg.sim.pads import GROUND_POINTS
 from icub_cpg.sim.randomize import PhysicsDraw, apply_physics, draw_physics, noisy_touch
 from icub_cpg.sim.worlds import DrumStand, Flat, World, build_world, initial_state
 
@@ -45,8 +45,7 @@ class SimRobot:
     ``timestep``: physics step in (0, ``MAX_TIMESTEP``] s (default the model's 2 ms);
     ``posture``: the start posture's placement, ``all_fours`` or ``sitting``;
     ``posture_joints`` (rad, by joint name) places other joint angles that way instead of
-    ``POSTURES[posture]``; ``pads``: the touch pad build, ``legacy`` (the default) or
-    ``facing`` (``sim.pads``); ``edit_model``: called with the freshly built model (this
+    ``POSTURES[posture]``; ``edit_model``: called with the freshly built model (this
     robot's own copy) before the robot is placed, to run on a variant of it (other masses,
     mirrored parts); ``randomize``: a seed of randomized physics (``sim.randomize``:
     friction, masses, servo gains, damping, touch noise, command delay), None for nominal.
@@ -63,15 +62,13 @@ class SimRobot:
         noise: float = 0.01,
         timestep: float | None = None,
         posture: str = "all_fours",
-        pads: str = "legacy",
         posture_joints: Mapping[str, float] | None = None,
         edit_model: ModelEdit | None = None,
         randomize: int | None = None,
     ) -> None:
         self.world = world if world is not None else Flat()
         self.model_name = model
-        self.pads = check_pads(pads)
-        self.model = build_world(self.world, model, pads=self.pads)
+        self.model = build_world(self.world, model)
         if edit_model is not None:  # a variant of the model, before the robot is placed
             edit_model(self.model)
         if timestep is not None:
@@ -95,7 +92,7 @@ class SimRobot:
             self.data.qpos[self.info.qpos_adr] = np.clip(q, lo, hi)
             self.data.ctrl[self.info.actuator_ids] = self.data.qpos[self.info.qpos_adr]
             mujoco.mj_forward(self.model, self.data)
-        self._ground_points = GROUND_POINTS[self.pads]  # the pads the model was built with
+        self._ground_points = GROUND_POINTS
         self._vel = urdf_joint_limits(model).velocity.copy()
         self._kin = SimKinematics(self.model, self.info.qpos_adr)
         self._touch = TouchReader(self.model)

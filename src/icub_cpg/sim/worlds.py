@@ -250,8 +250,8 @@ World = Flat | Slope | DrumStand
 
 
 # ----------------------------------------------------------------------------- build
-def _world_spec(world: World, robot: str, pads: str) -> mujoco.MjSpec:
-    spec = _m.robot_spec(robot, pads)
+def _world_spec(world: World, robot: str) -> mujoco.MjSpec:
+    spec = _m.robot_spec(robot)
     spec.modelname = f"iCub-{type(world).__name__}"
     if isinstance(world, (Flat, Slope)):
         degrees = world.degrees if isinstance(world, Slope) else 0.0
@@ -267,9 +267,9 @@ def _world_spec(world: World, robot: str, pads: str) -> mujoco.MjSpec:
     return spec
 
 
-def _world_key(world: World, robot: str, pads: str) -> str:
+def _world_key(world: World, robot: str) -> str:
     h = hashlib.sha256()
-    h.update(_m.model_key(robot, pads).encode())
+    h.update(_m.model_key(robot).encode())
     h.update(WORLD_VERSION.encode())
     h.update(Path(__file__).read_bytes())
     for module in _BUILDERS:
@@ -279,20 +279,20 @@ def _world_key(world: World, robot: str, pads: str) -> str:
 
 
 def build_world(
-    world: World, robot: str = "iCubGazeboV2_5", *, pads: str = "legacy", use_cache: bool = True
+    world: World, robot: str = "iCubGazeboV2_5", *, use_cache: bool = True
 ) -> mujoco.MjModel:
-    """Compiled model of ``robot`` with the ``pads`` touch pads (``model.build_model``) in
+    """Compiled model of ``robot`` (``model.build_model``) in
     ``world`` (cached as MJB in ``model.cache_dir()``)."""
     if not isinstance(world, (Flat, Slope, DrumStand)):
         raise TypeError(f"world must be Flat, Slope or DrumStand, got {world!r}")
-    key = _world_key(world, robot, pads)
+    key = _world_key(world, robot)
     mjb = _m.cache_dir() / "worlds" / f"{robot}-{type(world).__name__}-{key}.mjb"
     if use_cache and mjb.exists():
         try:
             return mujoco.MjModel.from_binary_path(str(mjb))
         except Exception:  # corrupt cache: rebuild
             pass
-    model = _world_spec(world, robot, pads).compile()
+    model = _world_spec(world, robot).compile()
     if use_cache:
         mjb.parent.mkdir(parents=True, exist_ok=True)
         tmp = mjb.with_suffix(f".{os.getpid()}.{time.monotonic_ns()}.tmp")
