@@ -10,6 +10,7 @@ from icub_cpg.cli.main import main
 from icub_cpg.cli.options import name, number
 
 SCORE = "examples/scores/basic.yaml"
+SEARCH = ["search", "--out", "s.jsonl"]
 
 BAD = [
     # (argv, what the one-line message must start with after "error: ")
@@ -60,6 +61,20 @@ BAD = [
     (["figure", "trot"], "the following arguments are required: --out"),
     (["bench", "--batch", "0"], "--batch: expected 1 to 1000000, got 0"),
     (["bench", "--batch", "many"], "--batch:"),
+    (["search"], "the following arguments are required: --out"),
+    ([*SEARCH, "--candidates", "0"], "--candidates: expected 1 to 10000, got 0"),
+    ([*SEARCH, "--candidates", "-1"], "--candidates: expected 1 to 10000"),
+    ([*SEARCH, "--candidates", "x"], "--candidates: expected an integer, got 'x'"),
+    ([*SEARCH, "--rounds", "0"], "--rounds: expected 1 to 1000, got 0"),
+    ([*SEARCH, "--scale", "0"], "--scale: expected more than 0 to 1, got 0"),
+    ([*SEARCH, "--seed", "-1"], "--seed:"),
+    ([*SEARCH, "--physics-seeds", "1001"], "--physics-seeds: expected 1 to 1000"),
+    ([*SEARCH, "--seeds", "21"], "--seeds: expected 1 to 20, got 21"),
+    ([*SEARCH, "--duration", "0"], "--duration: expected more than 0"),
+    ([*SEARCH, "--workers", "0"], "--workers: expected 1 to 256, got 0"),
+    ([*SEARCH, "--scheduler", "localhost:8786"], "--scheduler: expected tcp://"),
+    (["search", "--out", "s.txt"], "--out: expected a .jsonl file name, got 's.txt'"),
+    (["search", "--out", "/no/such/dir/s.jsonl"], "--out: folder '/no/such/dir' does not exist"),
 ]
 
 
@@ -131,7 +146,7 @@ def test_the_slope_bound_is_the_worlds() -> None:
     assert MAX_SLOPE_DEG == worlds.MAX_SLOPE_DEG
 
 
-@pytest.mark.parametrize("command", ["crawl", "drum", "pose", "view", "figure", "bench"])
+@pytest.mark.parametrize("command", ["crawl", "drum", "pose", "view", "figure", "bench", "search"])
 def test_every_option_has_help_with_its_default_or_values(command: str) -> None:
     parser = cli_main.build_parser()
     sub = next(a for a in parser._actions if a.dest == "command").choices[command]

@@ -158,15 +158,21 @@ class CrawlParams:
                              f"{INCLINE_DEAD_DEG:g}, got {self.roll_reversal_deg!r}")  # fmt: skip
 
 
-def _check_file() -> None:
-    """The data file names every field once, with a value of the field's type."""
+def check_values(values: dict[str, Any]) -> None:
+    """``values`` (the ``values`` of a ``crawl_params.yaml``) name every field once, with a
+    value of the field's type (ValueError naming the field otherwise)."""
     names = [f.name for f in fields(CrawlParams)]
-    if sorted(_D) != sorted(names):
-        raise ValueError(f"crawl_params.yaml: expected the fields {names}, got {list(_D)}")
+    if sorted(values) != sorted(names):
+        raise ValueError(f"crawl_params.yaml: expected the fields {names}, got {list(values)}")
     for f in fields(CrawlParams):
         want = bool if f.type in ("bool", bool) else float
-        if type(_D[f.name]) is not want:
+        if type(values[f.name]) is not want:
             raise ValueError(f"crawl_params.yaml: {f.name}: expected a {want.__name__}")
+
+
+def _check_file() -> None:
+    """The data file names every field once, with a value of the field's type."""
+    check_values(_D)
 
 
 _check_file()

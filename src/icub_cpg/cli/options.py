@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import re
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
@@ -118,3 +119,11 @@ def output_path(flag: str, value: str | None, suffixes: tuple[str, ...]) -> Path
     if path.parent != Path() and not path.parent.is_dir():
         raise UsageError(f"{flag}: folder {str(path.parent)!r} does not exist")
     return path
+
+
+def scheduler_address(text: str) -> str:
+    """An argparse type: a Dask scheduler address, ``tcp://HOST:PORT`` (or ``tls://``)."""
+    m = re.fullmatch(r"(tcp|tls)://(\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9.-]+):(\d{1,5})", text.strip())
+    if m is None or not 0 < int(m.group(3)) < 65536:
+        raise argparse.ArgumentTypeError(f"expected tcp://HOST:PORT, got {text!r}")
+    return text.strip()

@@ -1,9 +1,10 @@
-"""Which start seeds tuned the controller and which are held out, declared once.
+"""Which seeds tuned the controller and which are held out, declared once.
 
 A seed sets the simulated start (the joint noise of the start posture,
 ``SimRobot(seed=...)``).  Every default of the crawl and every posture was chosen by looking at
 runs on :data:`TUNING_SEEDS`; results are reported, and behaviour is tested, on
-:data:`HOLDOUT_SEEDS`, which no choice looked at.
+:data:`HOLDOUT_SEEDS`, which no choice looked at.  Draws of randomized physics are split the
+same way: :data:`TUNING_PHYSICS_SEEDS` for searches, :data:`PHYSICS_SEEDS` for reports.
 """
 
 from __future__ import annotations
@@ -27,3 +28,7 @@ def holdout(n: int, first: int = 0) -> tuple[int, ...]:
 PHYSICS_SEEDS: tuple[int, ...] = tuple(range(1000, 1050))
 """Seeds of randomized physics (``SimRobot(randomize=...)``) that reports use; no choice of a
 gain or posture has looked at them."""
+
+TUNING_PHYSICS_SEEDS: tuple[int, ...] = tuple(range(1000))
+"""Seeds 0-999 of randomized physics: the draws searches and scans may tune on (``icub-cpg
+search``); disjoint from :data:`PHYSICS_SEEDS`."""

@@ -9,7 +9,9 @@ with a progress bar on stderr.  The crawl job most sweeps use is :class:`CrawlJo
 from __future__ import annotations
 
 import logging
+import signal
 import sys
+import threading
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any, TypeVar
@@ -25,7 +27,8 @@ class CrawlJob:
     """One crawl of a sweep: ``CrawlParams`` changes from the defaults, the start seed, the
     duration (s), the floor slope (deg, uphill > 0), a faulty pad's limb, a mid-run lateral
     push (N s), the touch-pad build (``legacy`` or ``facing``), a seed of randomized physics
-    (None: nominal)."""
+    (None: nominal), the all-fours joint angles (rad, by joint name) to start in and crawl
+    about (None: ``POSTURES["all_fours"]``)."""
 
     params: dict[str, Any] = field(default_factory=dict)
     seed: int = 0
@@ -35,6 +38,7 @@ class CrawlJob:
     push_ns: float = 0.0
     pads: str = "legacy"
     randomize: int | None = None
+    posture: dict[str, float] | None = None
 
 
 def crawl_job(job: CrawlJob) -> dict[str, Any]:
@@ -46,10 +50,33 @@ def crawl_job(job: CrawlJob) -> dict[str, Any]:
     world = Slope(job.slope_deg) if job.slope_deg else Flat()
     ep, _ = crawl_once(CrawlParams(**job.params), job.duration, world=world, seed=job.seed,
                        touch_fault=job.touch_fault, push_ns=job.push_ns, pads=job.pads,
-                       randomize=job.randomize)  # fmt: skip
+                       randomize=job.randomize, posture=job.posture)  # fmt: skip
     return {"params": job.params, "seed": job.seed, "slope": job.slope_deg,
             "touch_fault": job.touch_fault, "push_ns": job.push_ns, "randomize": job.randomize,
-            **summary(ep)}  # fmt: skip
+            "posture": job.posture, **summary(ep)}  # fmt: skip
+
+
+def local_cluster(workers: int = 2) -> Any:
+    """A Dask ``LocalCluster`` of ``workers`` processes (one thread each) on 127.0.0.1, its
+    dashboard on a free port.  Close it when done; ``run_many(scheduler=c.scheduler_address)``
+    runs on it without starting a cluster of its own.
+
+    The worker processes ignore Ctrl-C (SIGINT): a terminal sends it to every process of the
+    group, and only this process should react, by closing the cluster, without a traceback
+    from each worker."""
+    from distributed import LocalCluster
+
+    if workers < 1:
+        raise ValueError(f"workers: expected at least 1, got {workers!r}")
+    main = threading.current_thread() is threading.main_thread()
+    before = signal.signal(signal.SIGINT, signal.SIG_IGN) if main else None
+    try:  # (spawned while SIGINT is ignored, the workers keep ignoring it)
+        return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                            host="127.0.0.1", dashboard_address="127.0.0.1:0",
+                            silence_logs=logging.ERROR)  # fmt: skip
+    finally:
+        if main:
+            signal.signal(signal.SIGINT, before)
 
 
 def run_many(
@@ -63,18 +90,14 @@ def run_many(
 
     ``scheduler``: the address of a running Dask scheduler (``tcp://HOST:PORT``); None starts
     a local cluster of ``workers`` processes (one thread each) on 127.0.0.1 for this call."""
-    from distributed import Client, LocalCluster, as_completed
+    from distributed import Client, as_completed
     from tqdm import tqdm
 
     if workers < 1:
         raise ValueError(f"workers: expected at least 1, got {workers!r}")
     if not jobs:
         return []
-    cluster = None
-    if scheduler is None:
-        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                               host="127.0.0.1", dashboard_address="127.0.0.1:0",
-                               silence_logs=logging.ERROR)  # fmt: skip
+    cluster = local_cluster(workers) if scheduler is None else None
     client = Client(cluster if cluster is not None else scheduler)
     try:
         futures = client.map(fn, list(jobs), pure=False)
