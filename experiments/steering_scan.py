@@ -12,6 +12,7 @@ from ``--physics-first``; the report's draws are ``runs.seeds.PHYSICS_SEEDS``).
 from __future__ import annotations
 
 import argparse
+import itertools
 import json
 import math
 from typing import Any
@@ -65,9 +66,11 @@ def main() -> None:
               f"{r['fell']}{tag}")  # fmt: skip
     nominal = [r for r in res if r["randomize"] is None]
     by_level = [np.mean([r["rate_dps"] for r in nominal if r["turn"] == u]) for u in LEVELS]
-    monotone = all(b > a for a, b in zip(by_level, by_level[1:], strict=False))
-    print(f"mean rate monotone in the turn input: {monotone}; "
-          f"falls: {sum(r['fell'] for r in res)} of {len(res)}")
+    monotone = all(b > a for a, b in itertools.pairwise(by_level))
+    print(
+        f"mean rate monotone in the turn input: {monotone}; "
+        f"falls: {sum(r['fell'] for r in res)} of {len(res)}"
+    )
     if args.json:
         with open(args.json, "w") as f:
             json.dump(res, f, indent=1)
