@@ -125,7 +125,10 @@ def test_held_out_seeds_are_refused() -> None:
     jobs = screen.jobs(base_point())
     assert [(j.randomize, j.seed) for j in jobs] == [(0, 0), (0, 1), (0, 2), (1, 0), (1, 1),
                                                       (1, 2)]  # fmt: skip
-    assert all(j.duration == 5.0 and j.posture == dict(POSTURES["all_fours"]) for j in jobs)
+    pose = POSTURES["all_fours"]  # the base posture; joints it does not name stay at 0
+    assert all(j.duration == 5.0 and {k: j.posture[k] for k in pose} == dict(pose)
+               and all(v == 0.0 for k, v in j.posture.items() if k not in pose)
+               for j in jobs)  # fmt: skip
 
 
 def test_bad_search_arguments_are_refused_naming_them(tmp_path: Path) -> None:

@@ -18,8 +18,8 @@ steps around the best candidate so far.  Every candidate crawls K1 x K2 runs: th
 draws of randomized physics (--physics-seeds) from runs.seeds.TUNING_PHYSICS_SEEDS, each
 with the first K2 start seeds (--seeds) of runs.seeds.TUNING_SEEDS, DURATION s on the flat
 floor; held-out seeds are never used.  Its objective (runs.search.objective, higher is
-better): per run 0 if it fell, else min(speed/0.1 m/s, 1.2) - |heading change|/30 deg -
-2 x (worse diagonal gap - 0.1 cycle, if positive); averaged, minus the share of runs that
+better): per run 0 if it fell, else min(speed/0.1 m/s, 1.2) - min(|heading change|/30 deg, 2)
+- 2 x (worse diagonal gap - 0.1 cycle, if positive); averaged, minus the share of runs that
 fell, minus 0.5 x the slowest surviving run's shortfall below 0.08 m/s as a share of it.
 Every candidate is appended to --out as one JSON line when its round ends (an interrupted
 search keeps its finished rounds).  The same options give the same candidates and scores.

@@ -41,7 +41,7 @@ SPACE: dict[str, dict[str, tuple[float, float]]] = {
         "lift_shoulder_roll": (0.0, 0.5),
         "lift_hip_roll": (-0.5, 0.0),
         "coupling": (0.6, 2.0),
-        "arm_lead": (-0.1, 0.3),
+        "arm_lead": (-0.3, 0.3),
         "heading_gain": (0.3, 2.0),
         "touchdown_from": (0.25, 0.4),
         "hopf_rate": (25.0, 60.0),
@@ -57,6 +57,8 @@ SPACE: dict[str, dict[str, tuple[float, float]]] = {
         "elbow": (0.282, 0.6),
         "hip_pitch": (0.95, 1.25),
         "hip_roll": (0.15, 0.5),
+        "knee": (-2.14, -1.8),
+        "ankle_pitch": (-0.59, 0.59),
     },
 }
 """What the search changes, by group (``params``: ``CrawlParams`` fields; ``posture``: joint
@@ -155,7 +157,7 @@ class Screen:
     """The runs every candidate is evaluated on: each draw of randomized physics in
     ``physics_seeds`` (from ``TUNING_PHYSICS_SEEDS``) with each start seed in ``seeds`` (from
     ``TUNING_SEEDS``), ``duration`` s (more than 0, at most 3600) on the flat floor, with the
-    candidate's heading hold, on ``CrawlJob``'s default touch pads.  A held-out seed is refused
+    candidate's heading hold.  A held-out seed is refused
     (ValueError naming the field)."""
 
     physics_seeds: tuple[int, ...] = TUNING_PHYSICS_SEEDS[:4]
@@ -202,11 +204,10 @@ class Screen:
 
     def describe(self) -> str:
         """The screen in words (for a provenance entry)."""
-        pads = CrawlJob().pads
         return (f"start seeds {_span(self.seeds)} (runs.seeds.TUNING_SEEDS) on randomized "
                 f"physics draws {_span(self.physics_seeds)} (runs.seeds.TUNING_PHYSICS_SEEDS): "
-                f"{len(self)} run(s) of {self.duration:g} s per candidate on the flat floor, "
-                f"{pads} touch pads")  # fmt: skip
+                f"{len(self)} run(s) of {self.duration:g} s per candidate on the flat "
+                "floor")  # fmt: skip
 
 
 def _span(seeds: Sequence[int]) -> str:
@@ -222,7 +223,9 @@ SPEED_TARGET_MPS = 0.1
 SPEED_SCORE_CAP = 1.2
 """... capped at this."""
 HEADING_SCALE_DEG = 30.0
-"""A run loses 1 per this many degrees of heading change (either way)."""
+"""A run loses 1 per this many degrees of heading change (either way) ..."""
+HEADING_CAP = 2.0
+"""... and at most this much: one draw that spins does not outweigh every other run."""
 DIAGONAL_TOLERANCE = 0.1
 """Diagonal pairs this far apart (cycles) or less cost nothing ..."""
 DIAGONAL_WEIGHT = 2.0
@@ -252,7 +255,8 @@ def run_score(run: Mapping[str, Any]) -> float:
     heading = run.get("heading_change_deg")
     heading = HEADING_SCALE_DEG if heading is None else abs(float(heading))
     worst = max(UNKNOWN_GAP if g is None else float(g) for g in _gaps(run))
-    return (min(speed / SPEED_TARGET_MPS, SPEED_SCORE_CAP) - heading / HEADING_SCALE_DEG
+    return (min(speed / SPEED_TARGET_MPS, SPEED_SCORE_CAP)
+            - min(heading / HEADING_SCALE_DEG, HEADING_CAP)
             - DIAGONAL_WEIGHT * max(0.0, worst - DIAGONAL_TOLERANCE))  # fmt: skip
 
 
@@ -263,10 +267,11 @@ def objective(runs: Sequence[Mapping[str, Any]]) -> tuple[float, dict[str, Any]]
     ``diagonals`` cycles or the ``phase`` they come from, ``analysis.gait.diagonal_gaps``)
     scores 0 if it fell, else
 
-        min(speed / SPEED_TARGET_MPS, SPEED_SCORE_CAP) - |heading| / HEADING_SCALE_DEG
+        min(speed / SPEED_TARGET_MPS, SPEED_SCORE_CAP)
+        - min(|heading| / HEADING_SCALE_DEG, HEADING_CAP)
         - DIAGONAL_WEIGHT * max(0, worst diagonal gap - DIAGONAL_TOLERANCE)
 
-    (0.1 m/s, 1.2, 30 deg, 2 per cycle beyond 0.1 cycle; a gap not measured counts as
+    (0.1 m/s, 1.2, 30 deg, at most 2, 2 per cycle beyond 0.1 cycle; a gap not measured counts as
     UNKNOWN_GAP = 0.5, a speed not measured as 0, a heading not measured as 30 deg).  The
     candidate's objective is
 
