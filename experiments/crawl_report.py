@@ -8,6 +8,7 @@ About 5 min on 2 cores (``make report``):
 from __future__ import annotations
 
 import argparse
+import itertools
 import json
 import math
 from collections.abc import Callable
@@ -31,6 +32,12 @@ PAIRS = {"LA-RL": ("left_arm", "right_leg"), "RA-LL": ("right_arm", "left_leg"),
          "LA-RA": ("left_arm", "right_arm"), "LL-RL": ("left_leg", "right_leg"),
          "LA-LL": ("left_arm", "left_leg"), "RA-RL": ("right_arm", "right_leg")}  # fmt: skip
 Run = dict[str, Any]
+STEER_LEVELS = tuple(k / 8 for k in range(-8, 9))
+"""Turn inputs of the steering rows: -1 to 1 in steps of 1/8."""
+STEER_S = 20.0
+"""Duration (s) of a steering run; the turn is eased in from 3 to 5 s (``TURN_START_S``)."""
+STEER_DRAWS = 10
+"""Randomized-physics draws (the last of ``PHYSICS_SEEDS``) crawled at full left and right."""
 FRICTION_BINS = ((0.5, 0.8), (0.8, 1.2), (1.2, 1.5))
 """Floor friction factors the randomized runs are grouped by."""
 
@@ -44,8 +51,11 @@ def jobs() -> tuple[list[CrawlJob], list[str]]:
             out.append((f"slope8_fb{int(fb)}", CrawlJob({"feedback": fb}, s, 20.0, 8.0)))
             out.append((f"push3_fb{int(fb)}", CrawlJob({"feedback": fb}, s, 20.0, push_ns=3.0)))
             out.append((f"flat_fb{int(fb)}", CrawlJob({"feedback": fb}, s, 20.0)))
-    for t in (0.3, -0.3):
-        out += [(f"turn{t:+.1f}", CrawlJob({"turn": t}, s, 30.0)) for s in FEW]
+    out += [("drift_60s", CrawlJob({"heading_gain": 0.0}, s, 60.0)) for s in LONG]
+    out += [(f"steer{u:+.3f}", CrawlJob({"turn": u}, FEW[0], STEER_S)) for u in STEER_LEVELS]
+    out += [(f"steer_random{u:+.0f}", CrawlJob({"turn": u}, s, STEER_S, randomize=r))
+            for u in (1.0, -1.0)
+            for s, r in zip(FEW * 3, PHYSICS_SEEDS[-STEER_DRAWS:], strict=False)]  # fmt: skip
     for limb in ("left_arm", "right_arm", "left_leg", "right_leg"):
         out += [(f"fault_{limb}", CrawlJob({}, s, 30.0, touch_fault=limb)) for s in FEW[:2]]
     for st in INFANT_STANCES:
@@ -55,6 +65,12 @@ def jobs() -> tuple[list[CrawlJob], list[str]]:
     out += [("randomized_60s", CrawlJob({}, s, 60.0, randomize=r))
             for s, r in zip(start, PHYSICS_SEEDS, strict=True)]  # fmt: skip
     return [j for _, j in out], [t for t, _ in out]
+
+
+def steer_rate(r: Run) -> float:
+    """A steering run's mean heading rate (deg/s) while turning: its heading change over the
+    run less the first 4 s (the turn starts at 3 s and is full at 5 s)."""
+    return r["heading_change_deg"] / (STEER_S - 4.0)
 
 
 def in_trot(r: Run) -> bool:
@@ -155,6 +171,41 @@ def targets(by: dict[str, list[Run]], infant: dict[str, float]) -> list[tuple[st
         f"{len(rnd) - len(slow)} of {len(rnd)}; speed "
         f"{_span([r['speed_mps'] for r in rnd if not r['fell']], ' m/s')}",
         not slow,
+    ))  # fmt: skip
+    drift = by["drift_60s"]
+    rates = [r["heading_change_deg"] for r in drift if not r["fell"]]  # deg per 60 s = deg/min
+    rows.append((
+        f"nominal physics, heading hold off, 60 s ({len(drift)} seeds): mean drift <= 10 deg/min",
+        f"mean |drift| {np.mean(np.abs(rates)):.1f} deg/min (signed {np.mean(rates):+.1f}; "
+        f"{_span(rates, ' deg', 1)}); {sum(r['fell'] for r in drift)} falls",
+        len(rates) == len(drift) and float(np.mean(np.abs(rates))) <= 10.0,
+    ))  # fmt: skip
+    steer = [by[f"steer{u:+.3f}"][0] for u in STEER_LEVELS]
+    rate = [steer_rate(r) for r in steer]
+    monotone = all(b > a for a, b in itertools.pairwise(rate))
+    full = [steer[0], steer[-1]]
+    spun = all(abs(steer_rate(r)) >= 10.0 or (r["turning_radius_m"] or math.inf) <= 0.8
+               for r in full)  # fmt: skip
+    rows.append((
+        f"steering, {len(steer)} turn inputs -1 to 1, {STEER_S:g} s: heading rate monotone, "
+        "no fall",
+        "rates " + ", ".join(f"{v:+.1f}" for v in rate) + f" deg/s; "
+        f"{sum(r['fell'] for r in steer)} falls",
+        monotone and not any(r["fell"] for r in steer),
+    ))  # fmt: skip
+    rows.append((
+        "steering at full input: radius <= 0.8 m or >= 10 deg/s on the spot",
+        "; ".join(f"turn {r['params']['turn']:+g}: {steer_rate(r):+.1f} deg/s, radius "
+                  f"{_fmt(r['turning_radius_m'])} m" for r in full),
+        spun,
+    ))  # fmt: skip
+    rnd_turn = [r for k in by if k.startswith("steer_random") for r in by[k]]
+    rows.append((
+        f"steering at full input on randomized physics ({len(rnd_turn)} runs): no fall",
+        f"{sum(r['fell'] for r in rnd_turn)} fell; rates "
+        f"{_span([abs(steer_rate(r)) for r in rnd_turn if not r['fell']], ' deg/s', 1)} "
+        "(either way)",
+        not any(r["fell"] for r in rnd_turn),
     ))  # fmt: skip
     for cond, label in (("slope8", "8 deg slope"), ("push3", "3 N s push"), ("flat", "flat")):
         fb, ol = by[f"{cond}_fb1"], by[f"{cond}_fb0"]

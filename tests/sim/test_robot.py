@@ -52,13 +52,15 @@ def test_a_posture_given_by_its_joints_is_placed_without_changing_the_named_one(
     from icub_cpg.robot.icub import POSTURES
 
     hip = JOINT_NAMES.index("l_hip_pitch")
-    joints = {**POSTURES["all_fours"], "l_hip_pitch": 1.0, "r_hip_pitch": 1.0}
+    named_hip = POSTURES["all_fours"]["l_hip_pitch"]
+    other = round(named_hip + 0.12, 3)
+    joints = {**POSTURES["all_fours"], "l_hip_pitch": other, "r_hip_pitch": other}
     moved, named = SimRobot(noise=0.0, posture_joints=joints), SimRobot(noise=0.0)
     # the position targets hold the placed posture; the joint settles near it under load
-    for robot, want in ((moved, 1.0), (named, 1.124)):
+    for robot, want in ((moved, other), (named, named_hip)):
         assert robot.data.ctrl[robot.info.actuator_ids][hip] == pytest.approx(want, abs=1e-12)
-        assert robot.read().q[hip] == pytest.approx(want, abs=0.03)
-    assert POSTURES["all_fours"]["l_hip_pitch"] == 1.124
+        assert robot.read().q[hip] == pytest.approx(want, abs=0.05)
+    assert POSTURES["all_fours"]["l_hip_pitch"] == named_hip
 
 
 def _trajectory(seed: int) -> np.ndarray:

@@ -1,32 +1,33 @@
 # Defaults of icub_cpg.behaviors.crawl_params.CrawlParams (SI units, radians; phases in cycles).
 # What each value means and its allowed range: the CrawlParams docstrings.  The measurements
-# behind each value: docs/results/crawl-log.md.  All of them are tuned on the legacy touch
-# pads (the default model, iCubGazeboV2_5) and the all-fours posture of postures.yaml.
+# behind each value: docs/results/crawl-log.md.  The searched values (icub-cpg search, see
+# their provenance) are tuned on the touch pads facing the floor (the only build since
+# commit 6a1613f) and the all-fours posture of postures.yaml; older entries predate them.
 values:
-  stance_s: 0.904
-  swing_s: 0.385
-  step_amplitude: 0.376
+  stance_s: 0.719
+  swing_s: 0.361
+  step_amplitude: 0.358
   turn: 0.0
   feedback: true
-  lift_elbow: 0.888
-  lift_shoulder_roll: 0.222
-  lift_hip_roll: -0.035
-  coupling: 1.044
-  arm_lead: 0.189
+  lift_elbow: 0.696
+  lift_shoulder_roll: 0.089
+  lift_hip_roll: -0.105
+  coupling: 0.922
+  arm_lead: 0.235
   arm_lead_slope: 0.0
   turn_side_gain: 1.5
   turn_roll_gain: 0.0
   roll_reversal_deg: 3.8
   ramp_s: 0.0
-  heading_gain: 1.0
+  heading_gain: 1.217
   heading_integral_s: 15.0
   heading_limit: 0.3
   heading_limit_fault: 0.15
   heading_restart: false
   swing_end_stop: true
   fast_force: 200.0
-  touchdown_from: 0.25
-  hopf_rate: 33.0
+  touchdown_from: 0.264
+  hopf_rate: 41.019
   max_stop_s: 0.08
   level_max_stop_s: 0.2
   level_swing_end_stop: false
@@ -34,27 +35,6 @@ values:
   contact_off_n: 5.0
 
 provenance:
-  - values: [stance_s, swing_s, step_amplitude, lift_elbow, lift_shoulder_roll, lift_hip_roll,
-             coupling, arm_lead]
-    command: >-
-      Exact command lines not recorded.  A random search over these parameters together with
-      the all-fours posture (postures.yaml), of the kind experiments/gait_search.py performs
-      (added 17 minutes later, in commit 8489c25, as "the random search behind the crawl
-      defaults"): wide rounds over the posture ranges, then local rounds at --scale 0.03-0.06
-      around the best candidate.  The candidates' JSON lines were not kept.
-    seeds: >-
-      Not recorded exactly.  gait_search.py's quick screen (the one its docstring says the
-      defaults came from): seeds 0 and 1 on the flat (60 s), seed 0 with a left-leg touch
-      fault (20 s) and turns of +-0.3 rad (30 s).  The posture's comment at the time said
-      "4 seeds on the flat, touch faults, slope, push, turns".
-    date: "2026-12-14"
-    objective: >-
-      No single number recorded.  Candidates were ranked by hand on surviving every scenario,
-      the 60 s heading change, the diagonal phase difference, turning the commanded way and
-      speed.  The chosen defaults at the time (commit 8489c25): seed 0, 60 s, 0.111 m/s,
-      heading +0.5 deg.  The steering gains' signs were checked with
-      experiments/steering_sign.py (added in commit 4a148c7).
-    commit: "862650c 'Crawl: level-arc all-fours posture and a searched gait; steering gains of the measured sign'"
   - values: [heading_integral_s]
     command: >-
       experiments/heading_hold.py with variants of these fields (exact variant list not
@@ -67,7 +47,7 @@ provenance:
       proportional hold alone); diagonals within 0.1 cycle on 10 of 12; --touch-fault 8 of 8
       without a fall.
     commit: "2a5bb21 'Heading hold: proportional + integral (15 s, limit 0.25) on the unaveraged heading; proportional only, limit 0.131, while a pad is distrusted'"
-  - values: [hopf_rate, max_stop_s]
+  - values: [max_stop_s]
     command: >-
       experiments/feedback_rules.py (flat and 8 deg slope, 3 N s push) and
       experiments/heading_hold.py (60 s) over hopf_rate and max_stop_s variants, and the
@@ -114,14 +94,14 @@ provenance:
       Not a tuned value: 0 keeps the hands swinging first at every speed.  The measured slope
       (0.233 cycle per s) holds the trot at long stances; see the log.
     commit: "d40dd03 'speed changes while crawling: crawl_once(changes=...) and icub-cpg crawl --change T:NAME=VALUE'"
-  - values: [turn_side_gain, turn_roll_gain, heading_gain, heading_limit, heading_limit_fault]
+  - values: [turn_side_gain, turn_roll_gain, heading_limit, heading_limit_fault]
     command: >-
       Set by hand with the side-scaled steering (experiments/steering_scan.py), not searched:
       a side scale of -0.5 turned fastest in a scan of scales -1 to 1 (seed 0, 20 s).
     seeds: "0"
     date: "2026-12-17"
     objective: not tuned
-    commit: "the commit that brought the side-scaled steering"
+    commit: "6a1613f (side-scaled steering; values set by hand)"
   - values: [fast_force]
     command: not tuned; the 2010 crawling code's F (the network default, cpg.primitives.DEFAULTS)
     seeds: none
@@ -130,15 +110,6 @@ provenance:
       Not tuned.  The variant F = 70 was measured with experiments/feedback_rules.py and
       experiments/heading_hold.py (see the log) and not taken.
     commit: "8ed3f1e 'CrawlParams.fast_force: Eq 16's F as a crawl input, with the measured trade-off'"
-  - values: [touchdown_from]
-    command: >-
-      not tuned; the early-touchdown zone the feedback had before it became a parameter
-      (mid-swing).  Later values were measured with experiments/heading_hold.py and
-      experiments/feedback_rules.py (see the log) and not taken.
-    seeds: none
-    date: "2026-12-14"
-    objective: not tuned
-    commit: "c97d03a 'Eq 16: where the early-touchdown zone starts is a parameter (... CrawlParams.touchdown_from; default 0.25 as before)'"
   - values: [swing_end_stop]
     command: not tuned; the seed's Eq 16 (measured without it with experiments/feedback_rules.py)
     seeds: none
@@ -159,3 +130,21 @@ provenance:
     date: "2026-12-14"
     objective: not tuned
     commit: "db4f1c4 'icub-cpg crawl: measured closed-loop crawling, gait analysis from touch, report script'"
+  - values: [stance_s, swing_s, step_amplitude, lift_elbow, lift_shoulder_roll, lift_hip_roll,
+             coupling, arm_lead, heading_gain, touchdown_from, hopf_rate]
+    command: >-
+      icub-cpg search --candidates 16 --rounds 8 --scale 0.1 --seed 0 --physics-seeds 6 --seeds 1
+      --duration 30 --out docs/results/search/2026-12-17-facing.jsonl --workers 2 --write
+    seeds: >-
+      start seeds 0 (runs.seeds.TUNING_SEEDS) on randomized physics draws 0-5
+      (runs.seeds.TUNING_PHYSICS_SEEDS): 6 run(s) of 30 s per candidate on the flat floor
+    date: "2026-12-17"
+    objective: >-
+      runs.search.objective (higher is better) +1.057: mean run score 1.057, 0 of 6 runs fell (cost
+      0.000), slowest surviving speed 0.106 m/s (cost 0.000).  Best of 128 candidates in 8 round(s)
+      (round=5, index=7 in the output file); the starting point (the previous values) scored +0.573
+      on the same runs.
+    commit: >-
+      56b13e7 'search: knee and ankle pitch in the posture space (the pads facing down leave the
+      feet on the floor), arm lead -0.3..0.3, a run's heading cost capped at 2' (the checkout
+      searched, with uncommitted changes)

@@ -119,14 +119,23 @@ def add_drumstand(spec: mujoco.MjSpec, world: DrumStand) -> None:
     spec.body("root_link").add_camera(name="front", **FRONT_CAMERA)
 
 
+STICK_GRIP_FRAME: dict[str, tuple[tuple[float, float, float], tuple[float, float, float]]] = {
+    "left_arm": ((0.149172, 0.007214, 0.051856), (0.274747, 0.915144, 0.295002)),
+    "right_arm": ((-0.149293, 0.006942, 0.051997), (-0.288121, 0.919574, 0.267152)),
+}
+"""Where each stick is gripped, in the hand's frame: a point (m) and the direction (unit) the
+grip is offset against (``STICK_GRIP``).  They are the centre and the z axis of the touch pad
+of the earlier pad build (before commit 6a1613f), on which the drumming was developed and
+measured; the pads' rebuild (facing the floor) must not move the sticks."""
+
+
 def _add_sticks(spec: mujoco.MjSpec, world: DrumStand, m0: mujoco.MjModel, d0: mujoco.MjData):
     sdir = np.asarray(STICK_DIR_WORLD) / np.linalg.norm(STICK_DIR_WORLD)
     for side, limb in (("left", "left_arm"), ("right", "right_arm")):
         hb = m0.body(PAD_BODY[limb]).id
         rot = d0.xmat[hb].reshape(3, 3)
-        grip = m0.geom_pos[m0.geom(f"pad_{limb}").id]  # palm centre, hand frame
+        grip, palm_n = (np.asarray(v) for v in STICK_GRIP_FRAME[limb])
         ldir = rot.T @ sdir
-        palm_n = quat2mat(m0.geom_quat[m0.geom(f"pad_{limb}").id])[:, 2]  # outward palm normal
         start = grip - palm_n * STICK_GRIP - ldir * STICK_BACK
         end = start + ldir * world.stick_length
         hand = spec.body(PAD_BODY[limb])
