@@ -51,7 +51,10 @@ def test_the_objective_charges_falls_and_the_slowest_surviving_run() -> None:
     value, terms = objective([run(), run(speed=0.5, fell=True)])  # mean 0.5, 1/2 fell
     assert value == pytest.approx(0.0, abs=EXACT)
     assert terms == pytest.approx({"run_score": 0.5, "fall_fraction": 0.5, "fall_cost": 0.5,
-                                   "slowest_mps": 0.1, "slow_cost": 0.0}, abs=EXACT)  # fmt: skip
+                                   "slowest_mps": 0.1, "slow_cost": 0.0, "hands_cost": 0.0,
+                                   "drift_deg_per_min": None, "drift_cost": 0.0,
+                                   "slope_cost": 0.0, "stance_ratio": None,
+                                   "stance_cost": 0.0}, abs=EXACT)  # fmt: skip
 
     value, terms = objective([run(), run(speed=0.04)])  # mean 0.7; 0.04 short of 0.08
     assert terms["slow_cost"] == pytest.approx(0.5 * 0.04 / 0.08, abs=EXACT)
@@ -64,6 +67,65 @@ def test_the_objective_charges_falls_and_the_slowest_surviving_run() -> None:
     assert value == pytest.approx(0.0 - 1.0 - 0.5, abs=EXACT) and terms["slowest_mps"] is None
     with pytest.raises(ValueError, match=r"^runs:"):
         objective([])
+
+
+def probe(kind: str, **kw: Any) -> dict[str, Any]:
+    return {**run(**kw), "kind": kind, "duration_s": 30.0}
+
+
+def test_the_probes_charge_drift_slope_and_stance_and_late_hands() -> None:
+    base = [run(), run()]
+    # hands: one of two surviving randomized runs lifts its hands after its knees
+    value, terms = objective([{**run(), "hands_lead_s": 0.05}, {**run(), "hands_lead_s": -0.01}])
+    assert terms["hands_cost"] == pytest.approx(0.25 * 0.5, abs=EXACT)
+    assert value == pytest.approx(1.0 - 0.125, abs=EXACT)
+    # drift with the hold off: 7.5 and 12.5 deg in 30 s are 15 and 25 deg/min, mean 20: capped
+    value, terms = objective([*base, probe("drift", heading=7.5), probe("drift", heading=-12.5)])
+    assert terms["drift_deg_per_min"] == pytest.approx(20.0, abs=EXACT)
+    assert terms["drift_cost"] == pytest.approx(0.5, abs=EXACT)
+    _, terms = objective([*base, probe("drift", heading=6.0)])  # 12 deg/min: 0.2 over
+    assert terms["drift_cost"] == pytest.approx(0.5 * 0.2, abs=EXACT)
+    _, terms = objective([*base, probe("drift", heading=4.0)])  # 8 deg/min: within
+    assert terms["drift_cost"] == 0.0 and terms["fall_fraction"] == 0.0
+    # the drift probes are not randomized runs: their speed and heading leave run_score alone
+    assert terms["run_score"] == pytest.approx(1.0, abs=EXACT)
+    # slope: a run at 0.05 m/s scores 0.5; one that fell scores 0 and counts as a fall
+    _, terms = objective([*base, probe("slope", speed=0.05)])
+    assert terms["slope_cost"] == pytest.approx(0.5 * 0.5, abs=EXACT)
+    _, terms = objective([*base, probe("slope", fell=True)])
+    assert terms["slope_cost"] == pytest.approx(0.5, abs=EXACT)
+    assert terms["fall_fraction"] == pytest.approx(1 / 3, abs=EXACT)
+    # stance: slower at the longer stance by 25 % is within 0.8; 10 % slower is half the way
+    _, terms = objective([*base, probe("stance", speed=0.12), probe("stance", speed=0.09)])
+    assert terms["stance_ratio"] == pytest.approx(0.75, abs=EXACT) and terms["stance_cost"] == 0
+    _, terms = objective([*base, probe("stance", speed=0.1), probe("stance", speed=0.09)])
+    assert terms["stance_cost"] == pytest.approx(0.5 * 0.1 / 0.2, abs=EXACT)
+    _, terms = objective([*base, probe("stance", speed=0.1), probe("stance", speed=0.2)])
+    assert terms["stance_cost"] == pytest.approx(0.5, abs=EXACT)  # faster when slower: all
+    _, terms = objective([*base, probe("stance", fell=True), probe("stance")])
+    assert terms["stance_cost"] == pytest.approx(0.5, abs=EXACT) and terms["stance_ratio"] is None
+    with pytest.raises(ValueError, match=r"^runs:"):
+        objective([probe("drift")])
+
+
+def test_a_screen_lists_its_probes_after_its_randomized_runs() -> None:
+    screen = Screen.first(2, 1, 30.0, drift_seeds=2, slope_seeds=1, stance_probe=True)
+    assert screen.kinds() == ["random"] * 2 + ["drift"] * 2 + ["slope"] + ["stance"] * 2
+    jobs = screen.jobs(base_point())
+    assert len(jobs) == len(screen) == 7
+    assert [j.randomize for j in jobs] == [0, 1, None, None, None, None, None]
+    assert [j.params.get("heading_gain") for j in jobs[2:4]] == [0.0, 0.0]
+    assert jobs[0].params["heading_gain"] == base_point()["params"]["heading_gain"]
+    assert (jobs[4].slope_deg, jobs[4].duration) == (S.PROBE_SLOPE_DEG, S.PROBE_DURATION_S)
+    assert [j.params["stance_s"] for j in jobs[5:]] == list(S.PROBE_STANCES)
+    assert screen.cli_args() == ["--physics-seeds", "2", "--seeds", "1", "--duration", "30",
+                                 "--drift-seeds", "2", "--slope-seeds", "1",
+                                 "--stance-probe"]  # fmt: skip
+    assert "heading hold off" in screen.describe() and "8 deg uphill" in screen.describe()
+    with pytest.raises(ValueError, match=r"^drift_seeds: seed 20 is held out"):
+        Screen(drift_seeds=(20,))
+    with pytest.raises(ValueError, match=r"^slope_seeds:"):
+        Screen.first(1, 1, 30.0, slope_seeds=-1)
 
 
 def test_every_range_lies_inside_what_it_sets() -> None:

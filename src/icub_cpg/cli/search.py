@@ -17,10 +17,15 @@ around them (SCALE x each range, clipped, 3 decimals); each later round takes CA
 steps around the best candidate so far.  Every candidate crawls K1 x K2 runs: the first K1
 draws of randomized physics (--physics-seeds) from runs.seeds.TUNING_PHYSICS_SEEDS, each
 with the first K2 start seeds (--seeds) of runs.seeds.TUNING_SEEDS, DURATION s on the flat
-floor; held-out seeds are never used.  Its objective (runs.search.objective, higher is
-better): per run 0 if it fell, else min(speed/0.1 m/s, 1.2) - min(|heading change|/30 deg, 2)
-- 2 x (worse diagonal gap - 0.1 cycle, if positive); averaged, minus the share of runs that
-fell, minus 0.5 x the slowest surviving run's shortfall below 0.08 m/s as a share of it.
+floor; held-out seeds are never used.  Probes on nominal physics, each on the first K tuning
+start seeds, are added on request: --drift-seeds K (DURATION s with the heading hold off),
+--slope-seeds K (20 s up an 8 deg slope), --stance-probe (20 s at stance 0.8 and 1.2 s).  Its
+objective (runs.search.objective, higher is better): per run 0 if it fell, else
+min(speed/0.1 m/s, 1.2) - min(|heading change|/30 deg, 2) - 2 x (worse diagonal gap - 0.1
+cycle, if positive); averaged over the randomized runs, minus the share of all runs that fell,
+minus 0.5 x the slowest surviving run's shortfall below 0.08 m/s as a share of it, minus 0.25
+x the share whose hands do not lead; the probes cost up to 0.5 each: drift above 10 deg/min,
+slope runs scoring below 1, a stance-1.2 s speed above 0.8 of the stance-0.8 s one.
 Every candidate is appended to --out as one JSON line when its round ends (an interrupted
 search keeps its finished rounds).  The same options give the same candidates and scores.
 --write puts the best candidate into the package's data files (crawl_params.yaml,
@@ -48,9 +53,10 @@ def cmd_search(args: argparse.Namespace) -> dict[str, Any]:
                 raise UsageError(f"--write: the package's {path} is not writable")
     if args.scheduler:
         _reach(args.scheduler)
-    screen = Screen.first(args.physics_seeds, args.seeds, args.duration)
+    screen = Screen.first(args.physics_seeds, args.seeds, args.duration, args.drift_seeds,
+                          args.slope_seeds, args.stance_probe)  # fmt: skip
     print(f"searching {args.rounds} round(s) of {args.candidates} candidate(s), "
-          f"{len(screen)} run(s) of {args.duration:g} s each; candidates go to {out}",
+          f"{len(screen)} run(s) each; candidates go to {out}",
           file=sys.stderr)  # fmt: skip
     result = search(out, screen, candidates=args.candidates, rounds=args.rounds,
                     scale=args.scale, seed=args.seed, workers=args.workers,
@@ -109,6 +115,16 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--duration", type=number(0, 3600, "s", open_lo=True), default=30.0,
                    help="simulated seconds per run, more than 0 to 3600 (default 30; gait "
                         "figures need more than 4)")  # fmt: skip
+    p.add_argument("--drift-seeds", metavar="K3", type=integer(0, len(TUNING_SEEDS)), default=0,
+                   help="probe: crawls on nominal physics with the heading hold off (the "
+                        f"first K3 tuning start seeds), 0 to {len(TUNING_SEEDS)} "
+                        "(default 0)")  # fmt: skip
+    p.add_argument("--slope-seeds", metavar="K4", type=integer(0, len(TUNING_SEEDS)), default=0,
+                   help="probe: 20 s crawls up an 8 deg slope (the first K4 tuning start "
+                        f"seeds), 0 to {len(TUNING_SEEDS)} (default 0)")  # fmt: skip
+    p.add_argument("--stance-probe", action="store_true",
+                   help="probe: 20 s crawls at stance 0.8 s and 1.2 s (speed should fall with "
+                        "stance)")  # fmt: skip
     p.add_argument("--out", required=True, metavar="FILE.jsonl",
                    help="JSON-lines file the candidates are appended to (required)")  # fmt: skip
     p.add_argument("--write", action="store_true",

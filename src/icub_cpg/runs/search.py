@@ -4,7 +4,8 @@ The searched values and their ranges are :data:`SPACE`.  Round 0 evaluates the s
 (the current defaults, :func:`base_point`) and ``candidates - 1`` Gaussian perturbations of it;
 every later round evaluates ``candidates`` perturbations of the best candidate so far
 (:func:`round_points`).  Each candidate crawls every run of a :class:`Screen` (randomized
-physics draws x start seeds, all on tuning seeds) and is scored by :func:`objective`.  Every
+physics draws x start seeds, and optional probes on nominal physics: heading hold off, an
+8 deg slope, two stance durations; all on tuning seeds) and is scored by :func:`objective`.  Every
 candidate becomes one JSON line of the output file, appended after its round; the best
 candidate can be written into the package's data files with a provenance entry
 (:func:`write_defaults`).  The same settings and ``seed`` give the same candidates and scores.
@@ -31,8 +32,8 @@ from icub_cpg.runs.sweep import CrawlJob, crawl_job, local_cluster, run_many
 
 SPACE: dict[str, dict[str, tuple[float, float]]] = {
     # CrawlParams fields (SI units, radians, cycles), each range inside the field's own.
-    # Not searched yet: heading_limit and turn_* (the screen has no turns), max_stop_s (it acts
-    # on slopes only; the screen is flat).  A new field is one more line.
+    # Not searched yet: heading_limit and turn_* (the screen has no turns).  A new field is
+    # one more line.
     "params": {
         "stance_s": (0.45, 1.1),
         "swing_s": (0.3, 0.6),
@@ -45,6 +46,8 @@ SPACE: dict[str, dict[str, tuple[float, float]]] = {
         "heading_gain": (0.3, 2.0),
         "touchdown_from": (0.25, 0.4),
         "hopf_rate": (25.0, 60.0),
+        "max_stop_s": (0.0, 0.3),
+        "level_max_stop_s": (0.0, 0.3),
     },
     # all_fours joint angles (rad), both sides alike: shoulder_pitch sets l_shoulder_pitch and
     # r_shoulder_pitch (:func:`posture_joints`); torso_pitch has no side.  Each range lies
@@ -152,17 +155,34 @@ def _check_seeds(
     return tuple(int(s) for s in seeds)
 
 
+PROBE_DURATION_S = 20.0
+"""Length (s) of the slope and stance probes."""
+PROBE_SLOPE_DEG = 8.0
+"""The slope probe's incline (deg, uphill): the crawl issue's slope."""
+PROBE_STANCES = (0.8, 1.2)
+"""The stance probe's stance durations (s): the ends of the report's speed sweep ..."""
+PROBE_RAMP_S = 3.0
+"""... whose crawls grow their step over this long (s), as the sweep's do."""
+
+
 @dataclass(frozen=True)
 class Screen:
     """The runs every candidate is evaluated on: each draw of randomized physics in
     ``physics_seeds`` (from ``TUNING_PHYSICS_SEEDS``) with each start seed in ``seeds`` (from
     ``TUNING_SEEDS``), ``duration`` s (more than 0, at most 3600) on the flat floor, with the
-    candidate's heading hold.  A held-out seed is refused
+    candidate's heading hold.  Probes on nominal physics, each start seed from
+    ``TUNING_SEEDS`` (none by default): ``drift_seeds``, ``duration`` s on the flat floor with
+    the heading hold off (``heading_gain`` 0); ``slope_seeds``, :data:`PROBE_DURATION_S` s up
+    the :data:`PROBE_SLOPE_DEG` slope; ``stance_probe``, one crawl (start seed
+    ``TUNING_SEEDS[0]``) at each of :data:`PROBE_STANCES`.  A held-out seed is refused
     (ValueError naming the field)."""
 
     physics_seeds: tuple[int, ...] = TUNING_PHYSICS_SEEDS[:4]
     seeds: tuple[int, ...] = TUNING_SEEDS[:1]
     duration: float = 30.0
+    drift_seeds: tuple[int, ...] = ()
+    slope_seeds: tuple[int, ...] = ()
+    stance_probe: bool = False
 
     def __post_init__(self) -> None:
         set_ = object.__setattr__
@@ -171,43 +191,100 @@ class Screen:
                                                  "PHYSICS_SEEDS"))  # fmt: skip
         set_(self, "seeds", _check_seeds("seeds", self.seeds, TUNING_SEEDS, HOLDOUT_SEEDS,
                                          "HOLDOUT_SEEDS"))  # fmt: skip
+        for name in ("drift_seeds", "slope_seeds"):
+            value = getattr(self, name)
+            set_(self, name, _check_seeds(name, value, TUNING_SEEDS, HOLDOUT_SEEDS,
+                                          "HOLDOUT_SEEDS") if value else ())  # fmt: skip
         d = self.duration
         if isinstance(d, bool) or not isinstance(d, int | float) or not 0 < d <= 3600:
             raise ValueError(f"duration: expected more than 0 to 3600 s, got {d!r}")
+        if not isinstance(self.stance_probe, bool):
+            raise ValueError(f"stance_probe: expected True or False, got {self.stance_probe!r}")
 
     @classmethod
-    def first(cls, physics_seeds: int, seeds: int, duration: float) -> Screen:
+    def first(
+        cls, physics_seeds: int, seeds: int, duration: float, drift_seeds: int = 0,
+        slope_seeds: int = 0, stance_probe: bool = False,
+    ) -> Screen:  # fmt: skip
         """The first ``physics_seeds`` tuning draws, each with the first ``seeds`` tuning
-        start seeds (what ``icub-cpg search --physics-seeds K --seeds K`` uses)."""
-        for name, k, pool in (("physics_seeds", physics_seeds, TUNING_PHYSICS_SEEDS),
-                              ("seeds", seeds, TUNING_SEEDS)):  # fmt: skip
-            if not 1 <= k <= len(pool):
-                raise ValueError(f"{name}: expected 1 to {len(pool)}, got {k!r}")
-        return cls(TUNING_PHYSICS_SEEDS[:physics_seeds], TUNING_SEEDS[:seeds], duration)
+        start seeds, and the probes on the first ``drift_seeds`` and ``slope_seeds`` tuning
+        start seeds (what ``icub-cpg search --physics-seeds K --seeds K --drift-seeds K
+        --slope-seeds K [--stance-probe]`` uses)."""
+        for name, k, pool, lo in (("physics_seeds", physics_seeds, TUNING_PHYSICS_SEEDS, 1),
+                                  ("seeds", seeds, TUNING_SEEDS, 1),
+                                  ("drift_seeds", drift_seeds, TUNING_SEEDS, 0),
+                                  ("slope_seeds", slope_seeds, TUNING_SEEDS, 0)):  # fmt: skip
+            if not lo <= k <= len(pool):
+                raise ValueError(f"{name}: expected {lo} to {len(pool)}, got {k!r}")
+        return cls(TUNING_PHYSICS_SEEDS[:physics_seeds], TUNING_SEEDS[:seeds], duration,
+                   TUNING_SEEDS[:drift_seeds], TUNING_SEEDS[:slope_seeds],
+                   stance_probe)  # fmt: skip
 
     def __len__(self) -> int:
-        return len(self.physics_seeds) * len(self.seeds)
+        return len(self.kinds())
+
+    def kinds(self) -> list[str]:
+        """What each run of :meth:`jobs` is, in its order: ``random``, ``drift``, ``slope``,
+        ``stance``."""
+        return (["random"] * (len(self.physics_seeds) * len(self.seeds))
+                + ["drift"] * len(self.drift_seeds) + ["slope"] * len(self.slope_seeds)
+                + ["stance"] * (len(PROBE_STANCES) if self.stance_probe else 0))  # fmt: skip
 
     def jobs(self, point: Point) -> list[CrawlJob]:
-        """The crawls of one candidate, draw by draw, start seed by start seed."""
+        """The crawls of one candidate: draw by draw, start seed by start seed, then the
+        probes (:meth:`kinds`)."""
         posture = posture_joints(point["posture"])
-        return [CrawlJob(dict(point["params"]), seed=s, duration=float(self.duration),
-                         randomize=r, posture=posture)
-                for r in self.physics_seeds for s in self.seeds]  # fmt: skip
+        params = dict(point["params"])
+        out = [CrawlJob(dict(params), seed=s, duration=float(self.duration), randomize=r,
+                        posture=posture)
+               for r in self.physics_seeds for s in self.seeds]  # fmt: skip
+        out += [CrawlJob({**params, "heading_gain": 0.0}, seed=s, duration=float(self.duration),
+                         posture=posture) for s in self.drift_seeds]  # fmt: skip
+        out += [CrawlJob(dict(params), seed=s, duration=PROBE_DURATION_S,
+                         slope_deg=PROBE_SLOPE_DEG, posture=posture)
+                for s in self.slope_seeds]  # fmt: skip
+        if self.stance_probe:
+            out += [CrawlJob({**params, "stance_s": st, "ramp_s": PROBE_RAMP_S},
+                             seed=TUNING_SEEDS[0], duration=PROBE_DURATION_S, posture=posture)
+                    for st in PROBE_STANCES]  # fmt: skip
+        return out
 
     def cli_args(self) -> list[str] | None:
         """This screen as ``icub-cpg search`` options, or None when they cannot say it."""
-        if self != Screen.first(len(self.physics_seeds), len(self.seeds), self.duration):
+        first = Screen.first(len(self.physics_seeds), len(self.seeds), self.duration,
+                             len(self.drift_seeds), len(self.slope_seeds),
+                             self.stance_probe)  # fmt: skip
+        if self != first:
             return None
-        return ["--physics-seeds", str(len(self.physics_seeds)), "--seeds", str(len(self.seeds)),
+        args = ["--physics-seeds", str(len(self.physics_seeds)), "--seeds", str(len(self.seeds)),
                 "--duration", f"{self.duration:g}"]  # fmt: skip
+        if self.drift_seeds:
+            args += ["--drift-seeds", str(len(self.drift_seeds))]
+        if self.slope_seeds:
+            args += ["--slope-seeds", str(len(self.slope_seeds))]
+        if self.stance_probe:
+            args.append("--stance-probe")
+        return args
 
     def describe(self) -> str:
         """The screen in words (for a provenance entry)."""
-        return (f"start seeds {_span(self.seeds)} (runs.seeds.TUNING_SEEDS) on randomized "
+        n = len(self.physics_seeds) * len(self.seeds)
+        text = (f"start seeds {_span(self.seeds)} (runs.seeds.TUNING_SEEDS) on randomized "
                 f"physics draws {_span(self.physics_seeds)} (runs.seeds.TUNING_PHYSICS_SEEDS): "
-                f"{len(self)} run(s) of {self.duration:g} s per candidate on the flat "
-                "floor")  # fmt: skip
+                f"{n} run(s) of {self.duration:g} s per candidate on the flat floor")  # fmt: skip
+        probes = []
+        if self.drift_seeds:
+            probes.append(f"heading hold off, start seeds {_span(self.drift_seeds)}, "
+                          f"{self.duration:g} s")  # fmt: skip
+        if self.slope_seeds:
+            probes.append(f"{PROBE_SLOPE_DEG:g} deg uphill, start seeds "
+                          f"{_span(self.slope_seeds)}, {PROBE_DURATION_S:g} s")  # fmt: skip
+        if self.stance_probe:
+            probes.append(f"stance {' and '.join(f'{s:g}' for s in PROBE_STANCES)} s, start "
+                          f"seed {TUNING_SEEDS[0]}, {PROBE_DURATION_S:g} s")  # fmt: skip
+        if probes:
+            text += "; probes on nominal physics: " + "; ".join(probes)
+        return text
 
 
 def _span(seeds: Sequence[int]) -> str:
@@ -260,12 +337,34 @@ def run_score(run: Mapping[str, Any]) -> float:
             - DIAGONAL_WEIGHT * max(0.0, worst - DIAGONAL_TOLERANCE))  # fmt: skip
 
 
+DRIFT_TARGET_DEG_PER_MIN = 10.0
+"""With the heading hold off, a candidate should drift at most this much (deg/min) ..."""
+DRIFT_WEIGHT = 0.5
+"""... it loses this times the excess as a share of it, at most this much."""
+SLOPE_WEIGHT = 0.5
+"""A candidate loses this times (1 - the slope runs' mean run score), if positive."""
+STANCE_RATIO = 0.8
+"""The stance probe's speed at the longest stance over that at the shortest should be at most
+this (a stance-timed trot at 1.2 s against 0.8 s, swing 0.36 s: about 0.74) ..."""
+STANCE_WEIGHT = 0.5
+"""... a candidate loses this times the excess over (1 - STANCE_RATIO), at most this much; a
+probe that fell or did not move costs it all."""
+HANDS_WEIGHT = 0.25
+"""A candidate loses this times the share of its surviving randomized runs whose hands did not
+lift before their diagonal knees (``hands_lead_s`` None or <= 0).  Runs without the key (files
+from before the probes) are not charged."""
+
+
+def _share_over(value: float, target: float) -> float:
+    return min(1.0, max(0.0, value - target) / target)
+
+
 def objective(runs: Sequence[Mapping[str, Any]]) -> tuple[float, dict[str, Any]]:
     """A candidate's score over its runs, higher is better, and its terms.
 
-    A run (a crawl summary: ``fell``, ``speed_mps`` m/s, ``heading_change_deg`` deg, and
-    ``diagonals`` cycles or the ``phase`` they come from, ``analysis.gait.diagonal_gaps``)
-    scores 0 if it fell, else
+    Each run has a ``kind`` (:meth:`Screen.kinds`; missing: ``random``).  A run (a crawl
+    summary: ``fell``, ``speed_mps`` m/s, ``heading_change_deg`` deg, and ``diagonals`` cycles
+    or the ``phase`` they come from, ``analysis.gait.diagonal_gaps``) scores 0 if it fell, else
 
         min(speed / SPEED_TARGET_MPS, SPEED_SCORE_CAP)
         - min(|heading| / HEADING_SCALE_DEG, HEADING_CAP)
@@ -273,31 +372,84 @@ def objective(runs: Sequence[Mapping[str, Any]]) -> tuple[float, dict[str, Any]]
 
     (0.1 m/s, 1.2, 30 deg, at most 2, 2 per cycle beyond 0.1 cycle; a gap not measured counts as
     UNKNOWN_GAP = 0.5, a speed not measured as 0, a heading not measured as 30 deg).  The
-    candidate's objective is
+    candidate's objective is, over its ``random`` runs,
 
-        mean run score - FALL_WEIGHT * fall fraction
+        mean run score - FALL_WEIGHT * fall fraction (of all its runs, probes too)
         - SLOW_WEIGHT * max(0, SLOW_FLOOR_MPS - slowest surviving speed) / SLOW_FLOOR_MPS
+        - HANDS_WEIGHT * share of surviving runs whose hands do not lead
 
-    (weights 1.0 and 0.5, floor 0.08 m/s; with no surviving run the slowest speed counts as
-    0).  The terms: ``run_score`` (the mean), ``fall_fraction``, ``fall_cost``,
-    ``slowest_mps`` (None when every run fell) and ``slow_cost``; the objective is
-    ``run_score - fall_cost - slow_cost``.  No runs: ValueError naming ``runs``."""
-    if not runs:
-        raise ValueError("runs: expected at least one run")
-    scores = [run_score(r) for r in runs]
+    (weights 1.0, 0.5 and 0.25, floor 0.08 m/s; with no surviving run the slowest speed counts
+    as 0), less the probes' costs when it has them:
+
+    * ``drift`` (heading hold off): DRIFT_WEIGHT x min(1, excess of the mean |heading change|
+      per minute of the surviving runs over DRIFT_TARGET_DEG_PER_MIN, as a share of it);
+    * ``slope``: SLOPE_WEIGHT x max(0, 1 - the slope runs' mean run score);
+    * ``stance`` (the shortest stance first): STANCE_WEIGHT x min(1, max(0, speed ratio
+      longest/shortest - STANCE_RATIO) / (1 - STANCE_RATIO)), all of it if either fell.
+
+    The terms: ``run_score`` (the mean), ``fall_fraction``, ``fall_cost``, ``slowest_mps``
+    (None when every run fell), ``slow_cost``, ``hands_cost``, ``drift_deg_per_min`` and
+    ``stance_ratio`` (None without the probe or a survivor), ``drift_cost``, ``slope_cost``,
+    ``stance_cost``; the objective is ``run_score`` less every cost.  No ``random`` runs:
+    ValueError naming ``runs``."""
+    by: dict[str, list[Mapping[str, Any]]] = {}
+    for r in runs:
+        by.setdefault(str(r.get("kind", "random")), []).append(r)
+    random = by.get("random", [])
+    if not random:
+        raise ValueError("runs: expected at least one run (of kind random)")
+    scores = [run_score(r) for r in random]
     mean = sum(scores) / len(scores)
     falls = sum(bool(r["fell"]) for r in runs) / len(runs)
-    speeds = [0.0 if r.get("speed_mps") is None else float(r["speed_mps"])
-              for r in runs if not r["fell"]]  # fmt: skip
+    alive = [r for r in random if not r["fell"]]
+    speeds = [0.0 if r.get("speed_mps") is None else float(r["speed_mps"]) for r in alive]
     slowest = min(speeds) if speeds else None
     slow = SLOW_WEIGHT * max(0.0, SLOW_FLOOR_MPS - (slowest or 0.0)) / SLOW_FLOOR_MPS
+    charged = [r for r in alive if "hands_lead_s" in r]
+    late = sum(r["hands_lead_s"] is None or r["hands_lead_s"] <= 0 for r in charged)
+    hands = HANDS_WEIGHT * late / len(charged) if charged else 0.0
+    drift_rate, drift = None, 0.0
+    drifting = [r for r in by.get("drift", []) if not r["fell"]]
+    if drifting:
+        rates = [DRIFT_TARGET_DEG_PER_MIN * 3 if r.get("heading_change_deg") is None
+                 else abs(float(r["heading_change_deg"])) * 60.0 / float(r["duration_s"])
+                 for r in drifting]  # fmt: skip
+        drift_rate = sum(rates) / len(rates)
+        drift = DRIFT_WEIGHT * _share_over(drift_rate, DRIFT_TARGET_DEG_PER_MIN)
+    slope_runs = by.get("slope", [])
+    slope = 0.0
+    if slope_runs:
+        slope_mean = sum(run_score(r) for r in slope_runs) / len(slope_runs)
+        slope = SLOPE_WEIGHT * max(0.0, 1.0 - slope_mean)
+    ratio, stance = None, 0.0
+    probe = by.get("stance", [])
+    if probe:
+        short, long_ = probe[0], probe[-1]
+        v0, v1 = (None if r["fell"] or r.get("speed_mps") is None else float(r["speed_mps"])
+                  for r in (short, long_))  # fmt: skip
+        if v0 is None or v1 is None or v0 <= 0.0:
+            stance = STANCE_WEIGHT
+        else:
+            ratio = v1 / v0
+            stance = STANCE_WEIGHT * min(1.0, max(0.0, ratio - STANCE_RATIO) / (1 - STANCE_RATIO))
     fall_cost = FALL_WEIGHT * falls
     terms = {"run_score": mean, "fall_fraction": falls, "fall_cost": fall_cost,
-             "slowest_mps": slowest, "slow_cost": slow}  # fmt: skip
-    return mean - fall_cost - slow, terms
+             "slowest_mps": slowest, "slow_cost": slow, "hands_cost": hands,
+             "drift_deg_per_min": drift_rate, "drift_cost": drift, "slope_cost": slope,
+             "stance_ratio": ratio, "stance_cost": stance}  # fmt: skip
+    return mean - fall_cost - slow - hands - drift - slope - stance, terms
 
 
-RUN_KEYS = ("seed", "randomize", "fell", "speed_mps", "heading_change_deg", "distance_m")
+RUN_KEYS = (
+    "seed",
+    "randomize",
+    "fell",
+    "speed_mps",
+    "heading_change_deg",
+    "distance_m",
+    "duration_s",
+    "hands_lead_s",
+)
 """The summary keys each run keeps in the output file (with its ``diagonals``)."""
 
 
@@ -313,10 +465,10 @@ def search_job(job: CrawlJob) -> dict[str, Any]:
                 "error": str(exc)}  # fmt: skip
 
 
-def run_record(result: Mapping[str, Any]) -> dict[str, Any]:
-    """The part of a crawl result the output file keeps: :data:`RUN_KEYS` and ``diagonals``
-    (and ``error`` when the run could not start)."""
-    out = {k: result.get(k) for k in RUN_KEYS}
+def run_record(result: Mapping[str, Any], kind: str = "random") -> dict[str, Any]:
+    """The part of a crawl result the output file keeps: its ``kind`` (:meth:`Screen.kinds`),
+    :data:`RUN_KEYS` and ``diagonals`` (and ``error`` when the run could not start)."""
+    out: dict[str, Any] = {"kind": kind, **{k: result.get(k) for k in RUN_KEYS}}
     out["diagonals"] = diagonal_gaps(result.get("phase") or {})
     if "error" in result:
         out["error"] = result["error"]
@@ -419,9 +571,12 @@ def search(
             results = run_many(jobs, search_job, workers=workers, scheduler=address,
                                label=f"search round {k + 1}/{rounds}")  # fmt: skip
             done = []
-            n = len(screen)
+            n, kinds = len(screen), screen.kinds()
             for i, p in enumerate(points):
-                runs = [run_record(r) for r in results[i * n : (i + 1) * n]]
+                runs = [
+                    run_record(r, kind)
+                    for r, kind in zip(results[i * n : (i + 1) * n], kinds, strict=True)
+                ]
                 value, terms = objective(runs)
                 done.append({"round": k, "index": i, "params": p["params"],
                              "posture": p["posture"], "objective": value, "terms": terms,
@@ -462,9 +617,23 @@ def objective_text(best: Mapping[str, Any], base: Mapping[str, Any], n: int, rou
     return (f"runs.search.objective (higher is better) {best['objective']:+.3f}: mean run "
             f"score {t['run_score']:.3f}, {round(t['fall_fraction'] * runs)} of {runs} runs "
             f"fell (cost {t['fall_cost']:.3f}), slowest surviving speed {slowest} (cost "
-            f"{t['slow_cost']:.3f}).  Best of {n} candidates in {rounds} round(s) (round="
+            f"{t['slow_cost']:.3f}), hands late (cost {t.get('hands_cost', 0.0):.3f})"
+            f"{_probe_text(t)}.  Best of {n} candidates in {rounds} round(s) (round="
             f"{best['round']}, index={best['index']} in the output file); the starting point "
             f"(the previous values) scored {base['objective']:+.3f} on the same runs.")  # fmt: skip
+
+
+def _probe_text(t: Mapping[str, Any]) -> str:
+    parts = []
+    if t.get("drift_deg_per_min") is not None:
+        parts.append(f"drift with the hold off {t['drift_deg_per_min']:.1f} deg/min (cost "
+                     f"{t['drift_cost']:.3f})")  # fmt: skip
+    if t.get("slope_cost"):
+        parts.append(f"slope cost {t['slope_cost']:.3f}")
+    if t.get("stance_ratio") is not None or t.get("stance_cost"):
+        ratio = "none" if t.get("stance_ratio") is None else f"{t['stance_ratio']:.2f}"
+        parts.append(f"stance probe speed ratio {ratio} (cost {t['stance_cost']:.3f})")
+    return "".join(", " + p for p in parts)
 
 
 def checkout_commit(where: Path | None = None) -> str:
