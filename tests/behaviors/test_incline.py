@@ -37,9 +37,27 @@ def test_the_sample_is_the_knee_to_hand_slope(deg: float) -> None:
     assert got is not None and math.degrees(got) == pytest.approx(deg, abs=1e-9)
 
 
-def test_no_sample_without_all_four_limbs_down_or_without_sensors() -> None:
+def test_a_diagonal_pair_down_gives_its_own_slope() -> None:
+    # left hand 5 cm higher than the right one: the diagonals read the slope of their own line
+    kin = Points({"lh": np.array([-0.5, 0.1, 0.05]), "rh": np.array([-0.5, -0.1, 0.0]),
+                  "lk": np.zeros(3), "rk": np.zeros(3)})  # fmt: skip
+    sides = [("lh", np.zeros(3), "lk", np.zeros(3)), ("rh", np.zeros(3), "rk", np.zeros(3))]
+    q, quat = np.zeros(32), pitched(0.0)
+    lh_rk = incline_sample(kin, sides, quat, q, [True, False, False, True])
+    rh_lk = incline_sample(kin, sides, quat, q, [False, True, True, False])
+    both = incline_sample(kin, sides, quat, q, [True] * 4)
+    assert lh_rk == pytest.approx(math.atan2(0.05, 0.5), abs=1e-12)
+    assert rh_lk == pytest.approx(0.0, abs=1e-12)
+    assert both == pytest.approx(lh_rk / 2, abs=1e-12)  # both sides: the mean of their lines
+    got = incline_sample(KIN, SIDES, pitched(6.0), q, [True, False, False, True])
+    assert got is not None and math.degrees(got) == pytest.approx(6.0, abs=1e-9)
+
+
+def test_no_sample_without_a_diagonal_pair_down_or_without_sensors() -> None:
     q, quat = np.zeros(32), pitched(4.0)
-    assert incline_sample(KIN, SIDES, quat, q, [True, True, False, True]) is None
+    for on in ([True, True, False, False], [True, False, True, False], [False] * 4,
+               [False, True, False, True], [True, False, False, False]):  # fmt: skip
+        assert incline_sample(KIN, SIDES, quat, q, on) is None, on
     assert incline_sample(None, SIDES, quat, q, [True] * 4) is None
     assert incline_sample(KIN, None, quat, q, [True] * 4) is None
     assert incline_sample(KIN, SIDES, None, q, [True] * 4) is None

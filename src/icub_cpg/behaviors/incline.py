@@ -54,11 +54,24 @@ def incline_sample(
     on: Sequence[bool],
 ) -> float | None:
     """Incline (rad, uphill positive) of the lines from knee to hand, along the crawling
-    direction, averaged over both sides, when all four limbs are on the ground (``on``, in
-    LIMBS order); None otherwise or without kinematics (``kin.point(q, frame, point)``) or
-    base orientation (``quat``, w x y z).  Both sides are averaged: a tipping limb is not on
-    its ground point."""
-    if kin is None or sides is None or quat is None or not all(on):
+    direction: averaged over both sides when all four limbs are on the ground (``on``, in
+    LIMBS order: left arm, right arm, left leg, right leg), else from the diagonal pair that is
+    down (a trot's stance: one hand and the other side's knee); None when neither is, or without
+    kinematics (``kin.point(q, frame, point)``) or base orientation (``quat``, w x y z).  Both
+    sides are averaged when they can be: a tipping limb is not on its ground point.  A
+    diagonal's line also crosses the body, so a slope across the crawling direction leaks into
+    its sample, with opposite signs on the two diagonals (the crawler's low-pass filter
+    averages them as they alternate)."""
+    if kin is None or sides is None or quat is None:
+        return None
+    la, ra, ll, rl = on
+    if la and ra and ll and rl:
+        pairs = [(h, oh, k, ok) for h, oh, k, ok in sides]
+    elif la and rl:  # left hand, right knee
+        pairs = [(sides[0][0], sides[0][1], sides[1][2], sides[1][3])]
+    elif ra and ll:  # right hand, left knee
+        pairs = [(sides[1][0], sides[1][1], sides[0][2], sides[0][3])]
+    else:
         return None
     w, x, y, z = quat.tolist() if isinstance(quat, np.ndarray) else map(float, quat)
     # rotation root -> world, as rows
@@ -69,7 +82,7 @@ def incline_sample(
     norm = math.hypot(fx, fy) or 1.0
     fx, fy = fx / norm, fy / norm
     samples = []
-    for fh, oh, fk, ok in sides:
+    for fh, oh, fk, ok in pairs:
         v = kin.point(q, fh, oh) - kin.point(q, fk, ok)
         vx, vy, vz = v.tolist()
         wx = r0[0] * vx + r0[1] * vy + r0[2] * vz
