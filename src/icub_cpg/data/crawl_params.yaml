@@ -4,32 +4,32 @@
 # their provenance) are tuned on the touch pads facing the floor (the only build since
 # commit 6a1613f) and the all-fours posture of postures.yaml; older entries predate them.
 values:
-  stance_s: 0.719
-  swing_s: 0.361
-  step_amplitude: 0.358
+  stance_s: 0.751
+  swing_s: 0.347
+  step_amplitude: 0.329
   turn: 0.0
   feedback: true
-  lift_elbow: 0.696
-  lift_shoulder_roll: 0.089
-  lift_hip_roll: -0.105
-  coupling: 0.922
-  arm_lead: 0.235
+  lift_elbow: 0.794
+  lift_shoulder_roll: 0.0
+  lift_hip_roll: -0.007
+  coupling: 1.086
+  arm_lead: 0.3
   arm_lead_slope: 0.0
-  turn_side_gain: 1.5
+  turn_side_gain: 1.1
   turn_roll_gain: 0.0
   roll_reversal_deg: 3.8
   ramp_s: 0.0
-  heading_gain: 1.217
+  heading_gain: 0.671
   heading_integral_s: 15.0
   heading_limit: 0.3
   heading_limit_fault: 0.15
   heading_restart: false
   swing_end_stop: true
   fast_force: 200.0
-  touchdown_from: 0.264
-  hopf_rate: 41.019
-  max_stop_s: 0.08
-  level_max_stop_s: 0.2
+  touchdown_from: 0.287
+  hopf_rate: 33.554
+  max_stop_s: 0.037
+  level_max_stop_s: 0.188
   level_swing_end_stop: false
   contact_on_n: 10.0
   contact_off_n: 5.0
@@ -47,19 +47,7 @@ provenance:
       proportional hold alone); diagonals within 0.1 cycle on 10 of 12; --touch-fault 8 of 8
       without a fall.
     commit: "2a5bb21 'Heading hold: proportional + integral (15 s, limit 0.25) on the unaveraged heading; proportional only, limit 0.131, while a pad is distrusted'"
-  - values: [max_stop_s]
-    command: >-
-      experiments/feedback_rules.py (flat and 8 deg slope, 3 N s push) and
-      experiments/heading_hold.py (60 s) over hopf_rate and max_stop_s variants, and the
-      speed sweep of make report; the exact variant lists were not recorded.
-    seeds: 0-19 (feedback_rules.py, 20 s); 0-11 (heading_hold.py, 60 s); 0-1 (speed sweep)
-    date: "2026-12-16"
-    objective: >-
-      12 of 12 60 s runs trot within 0.08 cycle and end within 4.6 deg; feedback no longer
-      costs distance (flat 2.07 vs 2.02 m open loop, 3 N s push 2.06 vs 2.03 m, 20 seeds);
-      speed-sweep Pearson r -0.91.  Below hopf_rate 28 the crawl falls (27: 2 of 10).
-    commit: "17b8f9f 'Crawl defaults: Hopf rate a = 33 (new CrawlParams.hopf_rate, was the network's 50) and Eq 16 stops capped at 0.08 s (was 0.15)'"
-  - values: [level_max_stop_s, level_swing_end_stop]
+  - values: [level_swing_end_stop]
     command: >-
       experiments/feedback_rules.py --seeds 20 (its default 3 N s push; --first-seed 20 for the
       hold-out); experiments/heading_hold.py --seeds 0 1 2 3 4 5 6 7 8 9 10 11 for the trot; make report for the
@@ -94,7 +82,19 @@ provenance:
       Not a tuned value: 0 keeps the hands swinging first at every speed.  The measured slope
       (0.233 cycle per s) holds the trot at long stances; see the log.
     commit: "d40dd03 'speed changes while crawling: crawl_once(changes=...) and icub-cpg crawl --change T:NAME=VALUE'"
-  - values: [turn_side_gain, turn_roll_gain, heading_limit, heading_limit_fault]
+  - values: [turn_side_gain]
+    command: >-
+      experiments/steering_scan.py --seeds 0 1 --base '{"turn_side_gain": 1.1}' (with the
+      defaults searched with probes, 2026-12-17); compared with 1.5 (make report: the rate
+      falls from 26.7 to 21.7 deg/s between turn 0.75 and 1, inner side stepping backwards
+      too far) and 1.0 (--seeds 0: a plateau, +25.54 then +25.47 deg/s at 0.875 and 1)
+    seeds: "0-1 (tuning seeds), 20 s per turn level"
+    date: "2026-12-17"
+    objective: >-
+      The mean heading rate over both seeds is monotone in the turn input over 17 levels -1 to
+      1 (26.1 to 26.5 deg/s at full input, radius 0.36-0.38 m), 0 falls of 34 runs.
+    commit: "the commit after 8cf24a1 ('Crawl defaults from icub-cpg search with probes ...')"
+  - values: [turn_roll_gain, heading_limit, heading_limit_fault]
     command: >-
       Set by hand with the side-scaled steering (experiments/steering_scan.py), not searched:
       a side scale of -0.5 turned fastest in a scan of scales -1 to 1 (seed 0, 20 s).
@@ -131,20 +131,24 @@ provenance:
     objective: not tuned
     commit: "db4f1c4 'icub-cpg crawl: measured closed-loop crawling, gait analysis from touch, report script'"
   - values: [stance_s, swing_s, step_amplitude, lift_elbow, lift_shoulder_roll, lift_hip_roll,
-             coupling, arm_lead, heading_gain, touchdown_from, hopf_rate]
+             coupling, arm_lead, heading_gain, touchdown_from, hopf_rate, max_stop_s,
+             level_max_stop_s]
     command: >-
-      icub-cpg search --candidates 16 --rounds 8 --scale 0.1 --seed 0 --physics-seeds 6 --seeds 1
-      --duration 30 --out docs/results/search/2026-12-17-facing.jsonl --workers 2 --write
+      icub-cpg search --candidates 16 --rounds 6 --scale 0.1 --seed 0 --physics-seeds 4 --seeds 1
+      --duration 30 --drift-seeds 2 --slope-seeds 1 --stance-probe --out
+      docs/results/search/2026-12-17-probes.jsonl --workers 2 --write
     seeds: >-
-      start seeds 0 (runs.seeds.TUNING_SEEDS) on randomized physics draws 0-5
-      (runs.seeds.TUNING_PHYSICS_SEEDS): 6 run(s) of 30 s per candidate on the flat floor
+      start seeds 0 (runs.seeds.TUNING_SEEDS) on randomized physics draws 0-3
+      (runs.seeds.TUNING_PHYSICS_SEEDS): 4 run(s) of 30 s per candidate on the flat floor; probes on
+      nominal physics: heading hold off, start seeds 0, 1, 30 s; 8 deg uphill, start seeds 0, 20 s;
+      stance 0.8 and 1.2 s, start seed 0, 20 s
     date: "2026-12-17"
     objective: >-
-      runs.search.objective (higher is better) +1.057: mean run score 1.057, 0 of 6 runs fell (cost
-      0.000), slowest surviving speed 0.106 m/s (cost 0.000).  Best of 128 candidates in 8 round(s)
-      (round=5, index=7 in the output file); the starting point (the previous values) scored +0.573
-      on the same runs.
+      runs.search.objective (higher is better) +0.754: mean run score 0.899, 0 of 9 runs fell (cost
+      0.000), slowest surviving speed 0.179 m/s (cost 0.000), hands late (cost 0.000), drift with
+      the hold off 8.4 deg/min (cost 0.000), slope cost 0.146, stance probe speed ratio 0.63 (cost
+      0.000).  Best of 96 candidates in 6 round(s) (round=4, index=14 in the output file); the
+      starting point (the previous values) scored -0.323 on the same runs.
     commit: >-
-      56b13e7 'search: knee and ankle pitch in the posture space (the pads facing down leave the
-      feet on the floor), arm lead -0.3..0.3, a run's heading cost capped at 2' (the checkout
-      searched, with uncommitted changes)
+      8cf24a1 'search: probes on nominal physics (heading hold off, 8 deg slope, stance 0.8/1.2 s)
+      and a hands-lead cost in the objective; Eq 16 stop caps in the space' (the checkout searched)
