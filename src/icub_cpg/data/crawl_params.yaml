@@ -93,7 +93,7 @@ provenance:
     objective: >-
       The mean heading rate over both seeds is monotone in the turn input over 17 levels -1 to
       1 (26.1 to 26.5 deg/s at full input, radius 0.36-0.38 m), 0 falls of 34 runs.
-    commit: "the commit after 8cf24a1 ('Crawl defaults from icub-cpg search with probes ...')"
+    commit: "eeb3b79 'Crawl defaults from icub-cpg search with probes ...'"
   - values: [turn_roll_gain, heading_limit, heading_limit_fault]
     command: >-
       Set by hand with the side-scaled steering (experiments/steering_scan.py), not searched:
