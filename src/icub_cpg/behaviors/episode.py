@@ -65,11 +65,13 @@ class Fell:
     """The robot fell off all fours: torso or head on the floor, the root link outside
     ``band_m`` (m above the floor; on all fours it rests at 0.40 m), or the trunk tilted more
     than ``max_tilt_deg`` (deg, 0-90) from level.  Needs a robot offering :class:`BodyWatch`
-    (through wrappers); on one that does not, it never fires."""
+    (through wrappers); on one that does not, it never fires.  ``allow``: torso bodies that may
+    touch the floor (``root_link`` for a robot that sits on it)."""
 
     band_m: tuple[float, float] = (0.2, 0.6)
     max_tilt_deg: float = 70.0
     name: str = "fell"
+    allow: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         lo, hi = self.band_m
@@ -82,11 +84,12 @@ class Fell:
         body = find(robot, BodyWatch)  # looked up once: a protocol check costs ~18 us
         lo, hi = self.band_m
         min_cos = math.cos(math.radians(self.max_tilt_deg))
+        allow = self.allow
 
         def check(reading: Reading) -> str | None:
             if body is None:
                 return None
-            if body.torso_or_head_on_floor():
+            if body.torso_or_head_on_floor(allow):
                 return "torso or head on the floor"
             height = body.torso_height()
             if not lo <= height <= hi:

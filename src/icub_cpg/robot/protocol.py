@@ -16,6 +16,8 @@ as ``SafeRobot``, on the wrapped ``robot.robot``:
 * :class:`GroundContact`: ``ground_points``, where each hand and knee meets the ground on all
   fours (the crawler's incline estimate needs it; without it the crawler steers as on level
   ground).
+* :class:`SelfContact`: ``self_contact_peak_n()`` -> the largest contact force between two
+  parts of the body since the previous call (a transition's self-collision check).
 * :class:`Kinematics` may also offer ``pose(q, frame)`` and ``solve(frame, target, q0, joints)``
   (inverse kinematics); see :class:`InverseKinematics`.
 """
@@ -165,6 +167,16 @@ class GroundContact(Protocol):
     @property
     def ground_points(self) -> Mapping[str, tuple[str, tuple[float, float, float]]]:
         """Limb name -> (frame, point in that frame's coordinates, m) of its ground contact."""
+        ...
+
+
+@runtime_checkable
+class SelfContact(Protocol):
+    """Optional: how hard the body's parts press on each other."""
+
+    def self_contact_peak_n(self) -> float:
+        """The largest normal force (N) of a contact between two bodies of the robot over
+        every physics step since the previous call (0.0 when none touched)."""
         ...
 
 

@@ -22,6 +22,7 @@ from icub_cpg.sim.floor import floor_normal
 from icub_cpg.sim.kinematics import SimKinematics
 from icub_cpg.sim.model import TIMESTEP, ModelInfo, TouchReader
 from icub_cpg.sim.pads import GROUND_POINTS
+from icub_cpg.sim.placement import robot_geoms
 from icub_cpg.sim.randomize import PhysicsDraw, apply_physics, draw_physics, noisy_touch
 from icub_cpg.sim.worlds import DrumStand, Flat, World, build_world, initial_state
 
@@ -31,6 +32,14 @@ POSTURE_BANDS: dict[str, tuple[float, float]] = {"all_fours": (0.30, 0.46), "sit
 """Root-link height bands (m above the floor) of a robot that stays up in each posture: all
 fours settles at 0.403 m, sitting at 0.178 m (measured on the flat floor)."""
 HEAD_BODIES = ("neck_1", "neck_2", "head")
+
+
+def robot_geoms_mask(model: mujoco.MjModel) -> list[bool]:
+    """Per geom of ``model``: whether it is one of the robot's colliding geoms."""
+    mask = [False] * model.ngeom
+    for g in robot_geoms(model):
+        mask[g] = True
+    return mask
 
 
 ModelEdit = Callable[[mujoco.MjModel], None]
@@ -106,7 +115,7 @@ class SimRobot:
         self._free = self.model.jnt_type[0] == mujoco.mjtJoint.mjJNT_FREE
         self._torso_body = self.model.body("chest").id
         self._video = None
-        self._eye_renderers: dict = {}  # (width, height) -> renderer of the eye cameras
+        self._eye_renderers: dict = {}  # (width, height) -> renderer (eyes, snapshots)
         floor = self.info.floor_geom
         self._floor = floor
         self._torso_ids = {self.model.body(b).id for b in TORSO_BODIES}
@@ -123,6 +132,9 @@ class SimRobot:
         self._root_pos = d.xpos[self._root]
         self._root_z = d.xmat[self._root].reshape(3, 3)[:, 2]
         self._floor_pos = self.model.geom_pos[floor]
+        self._self_peak: float | None = None  # self_contact_peak_n, once asked for
+        self._self_ids = np.zeros(0, dtype=bool)
+        self._force6 = np.zeros(6)
         self._hits: list[Hit] = []
         self.hit_log: list[Hit] = []
         self.hit_detector = None
@@ -353,6 +365,37 @@ class SimRobot:
             if t >= at + dur:
                 self._push = None
 
+    def self_contact_peak_n(self) -> float:
+        """The largest normal force (N) between two of the robot's bodies over the physics
+        steps since the previous call (:class:`~icub_cpg.robot.protocol.SelfContact`); the
+        first call starts the measurement (every physics step from then on) and returns the
+        force now."""
+        if self._self_peak is None:
+            self._self_ids = np.array(robot_geoms_mask(self.model), dtype=bool)
+            self._self_peak = self._self_force(self.data)
+            self._hooks.append(self._watch_self)
+        peak, self._self_peak = self._self_peak, 0.0
+        return peak
+
+    def _self_force(self, d: mujoco.MjData) -> float:
+        """The largest normal force (N) of a robot-robot contact in ``d`` now."""
+        if d.ncon == 0:
+            return 0.0
+        geoms = d.contact.geom
+        mine = self._self_ids
+        both = np.flatnonzero(mine[geoms[:, 0]] & mine[geoms[:, 1]])
+        best = 0.0
+        force = self._force6
+        for i in both.tolist():
+            mujoco.mj_contactForce(self.model, d, i, force)
+            best = max(best, float(force[0]))
+        return best
+
+    def _watch_self(self, d: mujoco.MjData) -> None:
+        f = self._self_force(d)
+        if f > self._self_peak:
+            self._self_peak = f
+
     def floor_contacts(self) -> list[str]:
         """Names of the bodies touching the floor now (sorted)."""
         m, d = self.model, self.data
@@ -400,6 +443,23 @@ class SimRobot:
     def torso_height(self) -> float:
         """Height (m) of the root link above the floor, along the floor's normal."""
         return float(self._normal @ (self._root_pos - self._floor_pos))
+
+    def snapshot(self, width: int = 320, height: int = 240, azimuth: float = 150.0,
+                 elevation: float = -15.0, distance: float = 1.5) -> np.ndarray:  # fmt: skip
+        """An RGB image (height, width, 3) of the robot now, from a camera looking at the root
+        link from ``azimuth``/``elevation`` (deg, MuJoCo's free camera) ``distance`` m away."""
+        from icub_cpg.sim.render import make_renderer, scene_option
+
+        key = ("snapshot", width, height)
+        r = self._eye_renderers.get(key)
+        if r is None:
+            r = self._eye_renderers[key] = make_renderer(self.model, width, height)
+        cam = mujoco.MjvCamera()
+        cam.type = mujoco.mjtCamera.mjCAMERA_FREE
+        cam.lookat[:] = self._root_pos * np.array([1.0, 1.0, 0.0]) + np.array([0.0, 0.0, 0.2])
+        cam.distance, cam.azimuth, cam.elevation = distance, azimuth, elevation
+        r.update_scene(self.data, cam, scene_option=scene_option())
+        return r.render().copy()
 
     def record_video(self, path: str | Path, width: int = 640, height: int = 480) -> None:
         """Start recording an MP4 of the run (30 fps) from the tracking camera."""

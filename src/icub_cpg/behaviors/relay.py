@@ -1,0 +1,108 @@
+"""Behaviours one after the other, handed over without a jump in any joint target.
+
+:class:`Relay` runs stages in turn; when a stage says it is done, the next one starts from the
+targets the last one sent (its ``start`` gets the reading with ``q`` replaced by those
+targets), so every trajectory carries on from where the previous behaviour left it.
+:class:`CrawlStop` ends a crawl the seed's way: the rhythms are switched off (``mu < 0``) and
+their amplitudes decay through the primitives, the goals held, until the body is still.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from icub_cpg.behaviors.crawl import Crawler
+from icub_cpg.behaviors.crawl_dofs import PITCH_SLICE, SLAVE_LIFT
+from icub_cpg.behaviors.loop import Behavior
+from icub_cpg.robot.protocol import Reading, Robot
+
+__all__ = ["CrawlStop", "Relay", "Stage"]
+
+
+@dataclass
+class Stage:
+    """A behaviour and when it hands over: ``done(reading, seconds since it started)``."""
+
+    name: str
+    behavior: Behavior
+    done: Callable[[Reading, float], bool]
+
+
+class Relay:
+    """Run :class:`Stage` s in turn (a behaviour); ``handovers`` lists (stage name, start s)."""
+
+    def __init__(self, stages: Sequence[Stage]) -> None:
+        if not stages:
+            raise ValueError("stages: expected at least one stage")
+        self.stages = list(stages)
+        self.index = 0
+        self.handovers: list[tuple[str, float]] = []
+        self._robot: Robot | None = None
+        self._last: np.ndarray | None = None
+        self._since = 0.0
+        self._finished = False
+
+    @property
+    def finished(self) -> bool:
+        """The last stage says it is done."""
+        return self._finished
+
+    def start(self, robot: Robot, reading: Reading) -> None:
+        self._robot = robot
+        self._finished = False
+        self.index = 0
+        self._begin(reading)
+
+    def _begin(self, reading: Reading) -> None:
+        stage = self.stages[self.index]
+        start = reading if self._last is None else dataclasses.replace(reading, q=self._last)
+        assert self._robot is not None
+        stage.behavior.start(self._robot, start)
+        self._since = reading.time
+        self.handovers.append((stage.name, reading.time))
+
+    def update(self, reading: Reading) -> np.ndarray:
+        stage = self.stages[self.index]
+        if not self._finished and stage.done(reading, reading.time - self._since):
+            if self.index + 1 < len(self.stages):
+                self.index += 1
+                self._begin(reading)
+                stage = self.stages[self.index]
+            else:
+                self._finished = True
+        out = np.asarray(stage.behavior.update(reading), dtype=float)
+        self._last = out.copy()
+        return out
+
+
+class CrawlStop:
+    """Stop a running :class:`Crawler` (a behaviour): its step amplitude and Eq 15 lifts go to
+    zero, so every rhythm is switched off (``mu < 0``) and decays through the primitives onto
+    the all-fours goals; ``still`` turns True once every rhythm's offset ``|x - y|`` is below
+    ``rest_rad`` (rad) and no joint moves faster than ``rest_radps`` (rad/s)."""
+
+    def __init__(self, crawler: Crawler, rest_rad: float, rest_radps: float) -> None:
+        self.crawler = crawler
+        self.rest_rad = rest_rad
+        self.rest_radps = rest_radps
+        self.still = False
+
+    def start(self, robot: Robot, reading: Reading) -> None:
+        # the crawler keeps running: no restart, no new start state
+        off = {name: 0.0 for name in SLAVE_LIFT}
+        self.crawler.set_params(self.crawler.with_changes(step_amplitude=0.0, ramp_s=0.0,
+                                                          heading_gain=0.0, **off))  # fmt: skip
+
+    def update(self, reading: Reading) -> np.ndarray:
+        out = self.crawler.update(reading)
+        mp = self.crawler.mp
+        assert mp is not None
+        st = mp.state
+        offset = float(np.abs(st["x"][PITCH_SLICE] - st["y"][PITCH_SLICE]).max())
+        speed = float(np.abs(np.asarray(reading.dq)).max())
+        self.still = offset < self.rest_rad and speed < self.rest_radps
+        return out
