@@ -16,7 +16,7 @@ provenance:
 """
 
 
-@pytest.mark.parametrize("name", ["crawl_params", "postures"])
+@pytest.mark.parametrize("name", ["crawl_params", "postures", "transitions"])
 def test_every_value_has_one_provenance_entry_with_every_key(name: str) -> None:
     doc = load(name)
     covered = [v for entry in doc["provenance"] for v in entry["values"]]

@@ -166,3 +166,21 @@ def test_edit_model_changes_this_robots_model_only() -> None:
     head = plain.model.body("head").id
     assert edited.model.body_mass[head] == pytest.approx(2.0 * plain.model.body_mass[head])
     assert SimRobot().model.body_mass[head] == plain.model.body_mass[head]  # not the cache's
+
+
+def test_self_contact_peak_is_the_largest_robot_robot_force_since_the_last_call() -> None:
+    from icub_cpg.robot.protocol import SelfContact, find
+
+    robot = SimRobot(posture="sitting")
+    assert find(robot, SelfContact) is robot
+    first = robot.self_contact_peak_n()
+    assert 0.0 <= first < 20.0  # seated at rest: the arms barely touch the thighs
+    q = robot.read().q.copy()
+    for side in "lr":  # press the forearms down onto the thighs
+        q[JOINT_NAMES.index(f"{side}_shoulder_pitch")] = 0.15
+        q[JOINT_NAMES.index(f"{side}_elbow")] = 1.6
+    robot.command(q)
+    robot.advance(0.5)
+    pressed = robot.self_contact_peak_n()
+    assert pressed > first
+    assert robot.self_contact_peak_n() <= pressed  # the peak restarts at each call

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from icub_cpg.behaviors.crawl import Crawler
-from icub_cpg.behaviors.crawl_dofs import PITCH_SLICE, SLAVE_LIFT
+from icub_cpg.behaviors.crawl_dofs import PITCH, PITCH_SLICE, SLAVE_LIFT
 from icub_cpg.behaviors.loop import Behavior
 from icub_cpg.robot.protocol import Reading, Robot
 
@@ -81,14 +81,22 @@ class Relay:
 
 class CrawlStop:
     """Stop a running :class:`Crawler` (a behaviour): its step amplitude and Eq 15 lifts go to
-    zero, so every rhythm is switched off (``mu < 0``) and decays through the primitives onto
-    the all-fours goals; ``still`` turns True once every rhythm's offset ``|x - y|`` is below
-    ``rest_rad`` (rad) and no joint moves faster than ``rest_radps`` (rad/s)."""
+    zero and every rhythm is switched off with ``mu = mu_off`` (rad^2, < 0), so that it decays
+    through the primitives (``x - y`` shrinks at the rate ``a (|mu| + r^2)``) onto the
+    all-fours goals; ``still`` turns True once every rhythm's offset ``|x - y|`` is below
+    ``rest_rad`` (rad) and no joint moves faster than ``rest_radps`` (rad/s).
 
-    def __init__(self, crawler: Crawler, rest_rad: float, rest_radps: float) -> None:
+    (The crawler's own switch-off value, ``MU_OFF = -1``, would pull ``x`` onto ``y`` within two
+    control ticks at the crawl's Hopf rate: a jump in the targets.)"""
+
+    def __init__(self, crawler: Crawler, rest_rad: float, rest_radps: float,
+                 mu_off: float) -> None:  # fmt: skip
+        if not mu_off < 0.0:
+            raise ValueError(f"mu_off: expected a negative value (rad^2), got {mu_off!r}")
         self.crawler = crawler
         self.rest_rad = rest_rad
         self.rest_radps = rest_radps
+        self.mu_off = mu_off
         self.still = False
 
     def start(self, robot: Robot, reading: Reading) -> None:
@@ -96,6 +104,8 @@ class CrawlStop:
         off = {name: 0.0 for name in SLAVE_LIFT}
         self.crawler.set_params(self.crawler.with_changes(step_amplitude=0.0, ramp_s=0.0,
                                                           heading_gain=0.0, **off))  # fmt: skip
+        assert self.crawler.mp is not None, "the crawler must be running"
+        self.crawler.mp.set_dofs(PITCH, mu=[self.mu_off] * len(PITCH))
 
     def update(self, reading: Reading) -> np.ndarray:
         out = self.crawler.update(reading)

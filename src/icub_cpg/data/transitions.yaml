@@ -33,11 +33,6 @@ values:
         rate: 0.8
         wait: {converged_rad: 0.15, steady_radps: 0.3}
         timeout_s: 3.0
-      - name: elbows
-        joints: {elbow: 0.5}
-        rate: 1.0
-        wait: {converged_rad: 0.15}
-        timeout_s: 3.0
       - name: legs_in
         joints: {hip_roll: 0.35}
         rate: 0.8

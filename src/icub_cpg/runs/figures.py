@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 from matplotlib.figure import Figure
 
+from icub_cpg.runs.seeds import holdout
 from icub_cpg.runs.sweep import SWEEP_SEEDS, run_many, speed_sweep
 
 SLOPE_FIGURE_RUNS: tuple[tuple[str, dict[str, Any]], ...] = (
@@ -72,10 +73,31 @@ def robustness_figure() -> Figure:
     return draw(run_many(jobs, label="randomized physics"), ROBUSTNESS_S)
 
 
+TRANSITION_FIGURE_SIZE = (240, 180)
+"""Pixels (width, height) of each snapshot of the transition figure."""
+
+
+def transition_strip_figure(seed: int | None = None) -> Figure:
+    """Snapshots of each transition (seed Fig. 12): the robot at the start of every keyframe
+    and at the end, one row per direction, on a held-out start seed."""
+    from icub_cpg.analysis.transition_plots import snapshot_strip
+    from icub_cpg.runs.transition import summary, transition_once
+
+    seed = holdout(1)[0] if seed is None else seed
+    rows = []
+    for start, end in (("sitting", "all_fours"), ("all_fours", "sitting")):
+        run = transition_once(start, end, seed=seed, snapshots=TRANSITION_FIGURE_SIZE)
+        out = summary(run)
+        verdict = "success" if out["success"] else f"failed: {out['failure'][:60]}"
+        rows.append((f"{start} -> {end}\n({verdict})", run.snapshots))
+    return snapshot_strip(rows)
+
+
 SIM_FIGURES: dict[str, tuple[Any, str]] = {
     "infant-features": (infant_features_figure, "running the speed sweep (20 simulated runs)"),
     "slope-steering": (slope_steering_figure, "crawling up the 8 deg slope (12 simulated runs)"),
     "robustness": (robustness_figure, "crawling on randomized physics (40 simulated runs)"),
+    "transition": (transition_strip_figure, "running both posture transitions (2 simulated runs)"),
 }
 """Figures drawn from simulated runs: name -> (function returning the figure, what is printed
 while it runs)."""

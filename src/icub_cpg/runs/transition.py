@@ -49,10 +49,14 @@ the head on the floor, the root link outside 0.08-0.6 m, or the trunk past horiz
 TIME_LIMIT_S = 20.0
 """Longest a transition run lasts (s) whatever its keyframes' timeouts; far above them."""
 
-REST_RAD = 0.01
+REST_RAD = 0.02
 """A stopped crawl's rhythms count as off when every offset ``|x - y|`` is below this (rad)..."""
 REST_RADPS = 0.5
 """... and no joint moves faster than this (rad/s)."""
+STOP_MU = -0.04
+"""``mu`` (rad^2) a stopped crawl's rhythms are switched off with: their offsets decay at the
+rate ``a (|mu| + r^2)``: about 7/s at the start of the default crawl (Hopf rate 41), 1.6/s at
+the end."""
 STOP_TIMEOUT_S = 5.0
 """Longest wait (s) for a stopped crawl to come to rest before handing over anyway."""
 
@@ -171,6 +175,7 @@ def transition_once(
 
 def relay_once(
     crawl_s: float = 10.0,
+    start: str = "sitting",
     model: str = "iCubGazeboV2_5",
     seed: int = 0,
     randomize: int | None = None,
@@ -179,8 +184,11 @@ def relay_once(
 ) -> tuple[TransitionRun, Relay]:
     """Sitting -> all fours -> crawl ``crawl_s`` s -> stop -> sitting, in one run: each stage
     starts from the targets the previous one sent.  The run ends when the last transition is
-    over, or at a fall (:data:`TRANSITION_FALL`)."""
-    robot = _robot("sitting", model, seed, randomize)
+    over, or at a fall (:data:`TRANSITION_FALL`).  ``start="all_fours"``: the robot starts on
+    all fours and the first transition is left out."""
+    if start not in ("sitting", "all_fours"):
+        raise ValueError(f"start: expected 'sitting' or 'all_fours', got {start!r}")
+    robot = _robot(start, model, seed, randomize)
     why_not = start_video(robot, video)
     if why_not:
         print(f"icub-cpg: {why_not}", file=sys.stderr)
@@ -189,13 +197,15 @@ def relay_once(
     up = PostureTransition(transition_between("sitting", "all_fours", limits))
     down = PostureTransition(transition_between("all_fours", "sitting", limits))
     crawler = Crawler(params)
-    stop = CrawlStop(crawler, REST_RAD, REST_RADPS)
-    relay = Relay([
+    stop = CrawlStop(crawler, REST_RAD, REST_RADPS, STOP_MU)
+    stages = [
         Stage("sitting_to_all_fours", up, lambda r, t: up.succeeded),
         Stage("crawl", crawler, lambda r, t: t >= crawl_s - 1e-9),
         Stage("stop", stop, lambda r, t: stop.still or t >= STOP_TIMEOUT_S),
         Stage("all_fours_to_sitting", down, lambda r, t: down.finished),
-    ])  # fmt: skip
+    ]
+    transitions = [up, down] if start == "sitting" else [down]
+    relay = Relay(stages if start == "sitting" else stages[1:])
 
     def over() -> bool:  # the first transition failing ends the run too
         return relay.finished or up.failure is not None
@@ -203,7 +213,7 @@ def relay_once(
     meter = _Meter(safe)
     duration = crawl_s + STOP_TIMEOUT_S + 2 * TIME_LIMIT_S
     ep = run_episode(safe, relay, duration, [TRANSITION_FALL, _Over(over)], on_tick=meter)
-    run = _finish(robot, ep, [up, down], "sitting", meter, video)
+    run = _finish(robot, ep, transitions, "sitting", meter, video)
     run.handovers = list(relay.handovers)
     return run, relay
 

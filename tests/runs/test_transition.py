@@ -1,0 +1,95 @@
+"""Posture transitions in simulation (short real runs, held-out start seeds)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import icub_cpg.behaviors.relay as relay_module
+from icub_cpg.runs.seeds import holdout
+from icub_cpg.runs.transition import (
+    ALLOWED_ON_FLOOR,
+    relay_once,
+    summary,
+    transition_once,
+)
+from icub_cpg.sim.robot import POSTURE_BANDS
+
+SEED = holdout(1)[0]
+
+
+def _ends_in(out: dict, posture: str) -> None:
+    lo, hi = POSTURE_BANDS[posture]
+    assert not out["fell"], out["failure"]
+    assert lo <= out["torso_height_m"] <= hi
+    assert set(out["floor_contacts"]) <= ALLOWED_ON_FLOOR[posture], out["floor_contacts"]
+    assert out["success"] and out["final_posture"] == posture, out["failure"]
+
+
+def test_all_fours_to_sitting_ends_seated_without_a_fall() -> None:
+    out = summary(transition_once("all_fours", "sitting", seed=SEED))
+    _ends_in(out, "sitting")
+    assert out["duration_s"] <= 8.0
+    names = [p["name"] for p in out["phases"]]
+    assert names[0] == "frog_squat" and names[-1] == "sit"
+    starts = [p["start_s"] for p in out["phases"]]
+    assert starts == sorted(starts) and starts[1] > 0.3  # each keyframe waited on the body
+
+
+@pytest.mark.xfail(strict=True, reason="sitting -> all fours falls backwards (docs/transitions.md)")
+def test_sitting_to_all_fours_ends_on_all_fours_without_a_fall() -> None:
+    _ends_in(summary(transition_once("sitting", "all_fours", seed=SEED)), "all_fours")
+
+
+@pytest.mark.xfail(strict=True, reason="the legs brush the forearms as they swing in (~170 N)")
+def test_all_fours_to_sitting_keeps_self_contacts_below_20_n() -> None:
+    out = summary(transition_once("all_fours", "sitting", seed=SEED))
+    assert out["self_collision_peak_n"] <= 20.0
+
+
+class _Recording(relay_module.Relay):
+    """A Relay that keeps what it sent every tick (before the safety layer)."""
+
+    sent: list[np.ndarray]
+
+    def update(self, reading):
+        out = super().update(reading)
+        self.sent.append(out.copy())
+        return out
+
+
+def test_crawl_stop_and_sit_down_hands_over_without_a_jump(monkeypatch) -> None:
+    made: list[_Recording] = []
+
+    def recording(stages):
+        r = _Recording(stages)
+        r.sent = []
+        made.append(r)
+        return r
+
+    monkeypatch.setattr("icub_cpg.runs.transition.Relay", recording)
+    run, relay = relay_once(10.0, start="all_fours", seed=SEED)
+    out = summary(run)
+    _ends_in(out, "sitting")
+    names = [n for n, _ in relay.handovers]
+    assert names == ["crawl", "stop", "all_fours_to_sitting"]
+    sent = np.array(made[0].sent)
+    step = np.abs(np.diff(sent, axis=0)).max(axis=1)  # largest target change per tick (rad)
+    t = run.episode.arrays()["t"]
+    crawling = step[(t[1:] > 2.0) & (t[1:] < 9.9)].max()
+    for name, start in relay.handovers[1:]:
+        k = int(np.searchsorted(t, start))
+        around = step[max(0, k - 2) : k + 20].max()
+        assert around <= crawling, f"{name}: {around:.3f} rad in one tick"
+        assert around < 0.04, name
+    stop_s = relay.handovers[2][1] - relay.handovers[1][1]
+    assert 0.1 < stop_s < 5.0  # the rhythms decayed (mu < 0) before the hand-over
+
+
+@pytest.mark.xfail(strict=True, reason="needs sitting -> all fours, which falls")
+def test_sitting_all_fours_crawl_10_s_sitting_in_one_run_without_a_fall() -> None:
+    run, relay = relay_once(10.0, start="sitting", seed=SEED)
+    out = summary(run)
+    assert [n for n, _ in relay.handovers] == ["sitting_to_all_fours", "crawl", "stop",
+                                               "all_fours_to_sitting"]  # fmt: skip
+    _ends_in(out, "sitting")
