@@ -3,10 +3,10 @@
 # Per transition: start/end (postures.yaml names), contact_n (N: a pad above it is loaded) and
 # keyframes; per keyframe: name, base (a posture the goal starts from; without it, the
 # previous keyframe's goal), joints (rad; a limb joint without l_/r_ sets both sides), rate
-# (the primitives' go-command rate d, 1/s: a step takes ~1.2 s at 0.5, ~0.6 s at 1), wait
-# (converged_rad, steady_radps, loaded, unloaded, tilt_deg [low, high], hold_s) and timeout_s.
-# The path both ways goes through a frog squat (hands and feet on the floor, thighs spread)
-# and a straddle sit (legs straight out sideways): see docs/transitions.md for why.
+# (the primitives' go-command rate d, 1/s: a step reaches 98 % in ~1.2 s at 0.5, ~0.75 s
+# at 1), wait (converged_rad, steady_radps, loaded, unloaded, tilt_deg [low, high], hold_s) and timeout_s.
+# The path goes through a frog squat (hands and feet on the floor, thighs spread) and a
+# straddle sit (legs straight out sideways): see docs/transitions.md for why and what fails.
 values:
   all_fours_to_sitting:
     start: all_fours
