@@ -78,8 +78,8 @@ class Keyframe:
     """One whole-body goal: ``goal`` (rad, every joint of ``JOINT_NAMES``, inside the limits),
     reached through the primitives at ``rate`` (their go-command rate ``d``, 1/s, 0.1-5: a
     step reaches 98 % in about 1.2 s at 0.5, 0.75 s at 1), ended by ``wait`` within
-    ``timeout_s`` (s, 0.1-10).  ``moved``: the joints whose goal differs from the previous keyframe's (the
-    first: from the start posture), those ``converged_rad`` looks at."""
+    ``timeout_s`` (s, 0.1-10).  ``moved``: the joints whose goal differs from the previous
+    keyframe's (the first: from the start posture), those ``converged_rad`` looks at."""
 
     name: str
     goal: np.ndarray
