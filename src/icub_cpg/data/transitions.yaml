@@ -98,4 +98,4 @@ provenance:
       all_fours_to_sitting does that (8.1 s; its legs brush the forearms while they swing in,
       ~165 N); sitting_to_all_fours does NOT yet: it falls backwards at hands_down (seed 0,
       1.9 s); the attempts are in docs/transitions.md
-    commit: the wt-transition branch commit that adds this file
+    commit: "2922caf 'Posture transitions: keyframe manager ...' (legs_up/sit waits and the dropped elbows keyframe: ab557f8)"
