@@ -1,5 +1,5 @@
 """The posture transitions measured against issue 16's targets, on held-out seeds: writes
-docs/results/transitions.md (the table) and docs/results/transitions.json (every run).
+docs/results/transitions.md (the table) and docs/results/transitions.json (a summary of every run).
 Both directions on iCubGazeboV2_5 and iCubGazeboV2_7, 20 held-out start seeds each on the
 nominal physics and 20 held-out randomized-physics draws each (160 short runs, a few minutes
 on 2 cores):
@@ -36,7 +36,16 @@ def job(spec: tuple[str, str, str, int, int | None]) -> dict[str, Any]:
     start, end, model, seed, randomize = spec
     out = summary(transition_once(start, end, model=model, seed=seed, randomize=randomize))
     out.update(start=start, end=end, model=model, seed=seed, randomize=randomize)
+    if out.get("physics"):
+        out["physics"] = small_physics(out["physics"])
     return out
+
+
+def small_physics(physics: dict[str, Any]) -> dict[str, Any]:
+    """A randomized-physics draw without its per-link and per-joint factors (``each``): the
+    draw's seed re-creates them (``sim.randomize.draw_physics``); the ranges stay."""
+    return {k: ({kk: vv for kk, vv in v.items() if kk != "each"} if isinstance(v, dict) else v)
+            for k, v in physics.items()}  # fmt: skip
 
 
 def meets(r: dict[str, Any]) -> bool:
@@ -94,9 +103,9 @@ def main() -> None:
     (OUT / "transitions.json").write_text(strict_json({"runs": results}, indent=1) + "\n")
     text = f"""# Posture transitions (issue 16): measured
 
-Written by `python experiments/transition_report.py` (commit {commit}); every run is in
-`transitions.json`.  Start seeds {SEEDS[0]}-{SEEDS[-1]} (`runs.seeds.holdout(20)`: held out,
-no keyframe was chosen on them; the keyframes were found on tuning seed 0-3); randomized
+Written by `python experiments/transition_report.py` (commit {commit}); a summary of every
+run is in `transitions.json`.  Start seeds {SEEDS[0]}-{SEEDS[-1]} (`runs.seeds.holdout(20)`:
+held out, no keyframe was chosen on them; the keyframes were found on tuning seed 0); randomized
 physics: held-out draws {DRAWS[0]}-{DRAWS[-1]} (`runs.seeds.PHYSICS_SEEDS`), one per start
 seed.  A run meets the targets when it ends in its posture (root height in
 `sim.robot.POSTURE_BANDS`, only `runs.transition.ALLOWED_ON_FLOOR` bodies on the floor), in

@@ -91,11 +91,12 @@ provenance:
       root height, tilt, pads and self-contacts after each keyframe), on start seed 0
       (runs.seeds.TUNING_SEEDS), iCubGazeboV2_5, nominal physics
     seeds: start seed 0 (tuning seeds); no held-out seed or randomized draw looked at
-    date: "2026-12-18"
+    date: "2026-12-17"
     objective: >-
       Not a number: the transition ends in its posture band with only the allowed bodies on
       the floor and no fall; checked with icub-cpg transition FROM TO --seed 0.
       all_fours_to_sitting does that (8.1 s; its legs brush the forearms while they swing in,
       ~165 N); sitting_to_all_fours does NOT yet: it falls backwards at hands_down (seed 0,
-      1.9 s); the attempts are in docs/transitions.md
+      1.9 s); the attempts are in docs/transitions.md, among them four side-sit paths
+      (2026-12-17, seed 0, none kept: they fall or time out)
     commit: "2922caf 'Posture transitions: keyframe manager ...' (legs_up/sit waits and the dropped elbows keyframe: ab557f8)"
