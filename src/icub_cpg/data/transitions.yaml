@@ -5,8 +5,9 @@
 # previous keyframe's goal), joints (rad; a limb joint without l_/r_ sets both sides), rate
 # (the primitives' go-command rate d, 1/s: a step reaches 98 % in ~1.2 s at 0.5, ~0.75 s
 # at 1), wait (converged_rad, steady_radps, loaded, unloaded, tilt_deg [low, high], hold_s) and timeout_s.
-# The path goes through a frog squat (hands and feet on the floor, thighs spread) and a
-# straddle sit (legs straight out sideways): see docs/transitions.md for why and what fails.
+# All fours -> sitting goes through a frog squat (hands and feet on the floor, thighs spread) and a
+# straddle sit (legs straight out sideways); sitting -> all fours through a side-sit (legs folded
+# to the left, seated on the right thigh, both hands down): see docs/transitions.md.
 values:
   all_fours_to_sitting:
     start: all_fours
@@ -48,35 +49,28 @@ values:
     end: all_fours
     contact_n: 5.0
     keyframes:
-      - name: arms_aside
-        joints: {shoulder_pitch: -0.6, shoulder_roll: 1.2, elbow: 0.5}
-        rate: 1.0
-        wait: {converged_rad: 0.2}
-        timeout_s: 3.0
-      - name: straddle
-        joints: {hip_roll: 1.5, ankle_pitch: 0.5}
+      - name: fold_left
+        joints: {torso_pitch: 0.6, l_knee: -2.1, l_hip_yaw: -1.3, l_shoulder_pitch: -0.6,
+                 l_shoulder_roll: 1.0, r_shoulder_pitch: 0.0, r_shoulder_roll: 0.8}
         rate: 0.8
-        wait: {converged_rad: 0.25}
+        wait: {converged_rad: 0.2, steady_radps: 0.3}
         timeout_s: 3.0
-      - name: hands_down
-        joints: {shoulder_pitch: -0.5, shoulder_roll: 0.4, torso_pitch: 0.3}
+      - name: spread_right
+        joints: {torso_pitch: 0.8, r_hip_roll: 1.6, r_hip_yaw: -1.3, r_shoulder_pitch: -0.8,
+                 r_shoulder_roll: 2.2, r_elbow: 0.3}
         rate: 0.8
-        wait: {converged_rad: 0.25}
+        wait: {converged_rad: 0.2, steady_radps: 0.3}
         timeout_s: 3.0
-      - name: legs_twist
-        joints: {hip_pitch: 0.3, torso_pitch: 0.0}
+      - name: fold_right
+        joints: {r_knee: -2.1}
         rate: 0.8
-        wait: {converged_rad: 0.25}
+        wait: {converged_rad: 0.2, steady_radps: 0.3}
         timeout_s: 3.0
-      - name: frog_sit
-        joints: {knee: -2.0, hip_roll: 1.5, ankle_pitch: 0.0}
+      - name: side_sit
+        joints: {hip_pitch: 2.1, l_hip_roll: -0.3, torso_roll: 0.5, torso_pitch: 0.18,
+                 shoulder_pitch: -1.0, shoulder_roll: 0.515, shoulder_yaw: 0.26, elbow: 0.479}
         rate: 0.8
-        wait: {converged_rad: 0.25}
-        timeout_s: 3.0
-      - name: frog_squat
-        joints: {hip_pitch: 1.0, torso_pitch: 0.18, shoulder_pitch: -1.0}
-        rate: 0.8
-        wait: {converged_rad: 0.25, loaded: [left_arm, right_arm]}
+        wait: {converged_rad: 0.2, steady_radps: 0.3}
         timeout_s: 3.0
       - name: all_fours
         base: all_fours
@@ -85,7 +79,7 @@ values:
         timeout_s: 3.0
 
 provenance:
-  - values: [all_fours_to_sitting, sitting_to_all_fours]
+  - values: [all_fours_to_sitting]
     command: >-
       not searched: keyframes found by hand in scratch simulations (render and look, measure
       root height, tilt, pads and self-contacts after each keyframe), on start seed 0
@@ -94,9 +88,27 @@ provenance:
     date: "2026-12-17"
     objective: >-
       Not a number: the transition ends in its posture band with only the allowed bodies on
-      the floor and no fall; checked with icub-cpg transition FROM TO --seed 0.
-      all_fours_to_sitting does that (8.1 s; its legs brush the forearms while they swing in,
-      ~165 N); sitting_to_all_fours does NOT yet: it falls backwards at hands_down (seed 0,
-      1.9 s); the attempts are in docs/transitions.md, among them four side-sit paths
-      (2026-12-17, seed 0, none kept: they fall or time out)
+      the floor and no fall; checked with icub-cpg transition all-fours sitting --seed 0
+      (8.1 s; its legs brush the forearms while they swing in, ~165 N)
     commit: "2922caf 'Posture transitions: keyframe manager ...' (legs_up/sit waits and the dropped elbows keyframe: ab557f8)"
+  - values: [sitting_to_all_fours]
+    command: >-
+      not searched: the infants' side-sit path (seed Fig. 12) found by hand in scratch
+      simulations (/tmp scripts: render top and side views after each keyframe, measure root
+      height, tilt, pads, self-contacts per body pair), 15 variants on start seed 0, then
+      checked with MUJOCO_GL=egl icub-cpg transition sitting all-fours --seed S --json for
+      S in 0-3 (runs.seeds.TUNING_SEEDS), iCubGazeboV2_5, nominal physics.  The fold-left-first
+      order, then the right leg spread with the right arm raised out of its way, then its
+      knee, then the lean onto both hands (the side-sit), then all fours; the side_sit and
+      all_fours keyframes are the side-sit round trip found from all fours (docs/transitions.md)
+    seeds: >-
+      start seeds 0-3 (tuning seeds); tuning randomized draws 0 and 1 (seed 0) looked at
+      after the choice: both fall backwards at fold_right (3.3-3.6 s); no held-out seed
+      looked at before the report
+    date: "2026-12-17"
+    objective: >-
+      Not a number: ends on all fours (root in band, only allowed bodies on the floor), no
+      fall, <= 8 s.  Seeds 0-3: all succeed, 6.38-6.64 s, root 0.361 m, self-contact 152-232 N
+      (the folded left shin and foot against the left forearm and hand while leaning over;
+      target <= 20 N not met)
+    commit: this entry's commit ('sitting -> all fours through the side-sit ...')
