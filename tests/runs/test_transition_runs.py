@@ -36,9 +36,20 @@ def test_all_fours_to_sitting_ends_seated_without_a_fall() -> None:
     assert starts == sorted(starts) and starts[1] > 0.3  # each keyframe waited on the body
 
 
-@pytest.mark.xfail(strict=True, reason="sitting -> all fours falls backwards (docs/transitions.md)")
 def test_sitting_to_all_fours_ends_on_all_fours_without_a_fall() -> None:
-    _ends_in(summary(transition_once("sitting", "all_fours", seed=SEED)), "all_fours")
+    out = summary(transition_once("sitting", "all_fours", seed=SEED))
+    _ends_in(out, "all_fours")
+    assert out["duration_s"] <= 8.0
+    names = [p["name"] for p in out["phases"]]
+    assert names == ["fold_left", "spread_right", "fold_right", "side_sit", "all_fours"]
+    starts = [p["start_s"] for p in out["phases"]]
+    assert starts == sorted(starts) and starts[1] > 0.3  # each keyframe waited on the body
+
+
+@pytest.mark.xfail(strict=True, reason="the folded left leg presses the left arm (~150-230 N)")
+def test_sitting_to_all_fours_keeps_self_contacts_below_20_n() -> None:
+    out = summary(transition_once("sitting", "all_fours", seed=SEED))
+    assert out["self_collision_peak_n"] <= 20.0
 
 
 @pytest.mark.xfail(strict=True, reason="the legs brush the forearms as they swing in (~170 N)")
@@ -86,7 +97,6 @@ def test_crawl_stop_and_sit_down_hands_over_without_a_jump(monkeypatch) -> None:
     assert 0.1 < stop_s < 5.0  # the rhythms decayed (mu < 0) before the hand-over
 
 
-@pytest.mark.xfail(strict=True, reason="needs sitting -> all fours, which falls")
 def test_sitting_all_fours_crawl_10_s_sitting_in_one_run_without_a_fall() -> None:
     run, relay = relay_once(10.0, start="sitting", seed=SEED)
     out = summary(run)
