@@ -1,0 +1,114 @@
+# Posture transitions of icub_cpg.behaviors.transition: keyframes (whole-body goals of the
+# discrete motor primitives) and the measured conditions that end each one.
+# Per transition: start/end (postures.yaml names), contact_n (N: a pad above it is loaded) and
+# keyframes; per keyframe: name, base (a posture the goal starts from; without it, the
+# previous keyframe's goal), joints (rad; a limb joint without l_/r_ sets both sides), rate
+# (the primitives' go-command rate d, 1/s: a step reaches 98 % in ~1.2 s at 0.5, ~0.75 s
+# at 1), wait (converged_rad, steady_radps, loaded, unloaded, tilt_deg [low, high], hold_s) and timeout_s.
+# All fours -> sitting goes through a frog squat (hands and feet on the floor, thighs spread) and a
+# straddle sit (legs straight out sideways); sitting -> all fours through a side-sit (legs folded
+# to the left, seated on the right thigh, both hands down): see docs/transitions.md.
+values:
+  all_fours_to_sitting:
+    start: all_fours
+    end: sitting
+    contact_n: 5.0
+    keyframes:
+      - name: frog_squat
+        joints: {hip_roll: 1.5, hip_pitch: 1.0}
+        rate: 0.8
+        wait: {converged_rad: 0.15}
+        timeout_s: 3.0
+      - name: sit_back
+        joints: {hip_pitch: 0.3, shoulder_pitch: -0.5, torso_pitch: 0.0}
+        rate: 0.8
+        wait: {converged_rad: 0.2, tilt_deg: [0, 25]}
+        timeout_s: 3.0
+      - name: straddle
+        joints: {knee: -0.3, hip_roll: 1.8, ankle_pitch: 0.5}
+        rate: 0.8
+        wait: {converged_rad: 0.15, steady_radps: 0.3, tilt_deg: [0, 25]}
+        timeout_s: 3.0
+      - name: legs_up
+        joints: {hip_pitch: 1.9}
+        rate: 0.8
+        wait: {converged_rad: 0.15, steady_radps: 0.3}
+        timeout_s: 3.0
+      - name: legs_in
+        joints: {hip_roll: 0.35}
+        rate: 0.8
+        wait: {converged_rad: 0.25, steady_radps: 0.3}
+        timeout_s: 3.0
+      - name: sit
+        base: sitting
+        rate: 0.8
+        wait: {converged_rad: 0.25, steady_radps: 0.5, tilt_deg: [0, 35]}
+        timeout_s: 3.0
+  sitting_to_all_fours:
+    start: sitting
+    end: all_fours
+    contact_n: 5.0
+    keyframes:
+      - name: fold_left
+        joints: {torso_pitch: 0.6, l_knee: -2.1, l_hip_yaw: -1.3, l_shoulder_pitch: -0.6,
+                 l_shoulder_roll: 1.0, r_shoulder_pitch: 0.0, r_shoulder_roll: 0.8}
+        rate: 0.8
+        wait: {converged_rad: 0.2, steady_radps: 0.3}
+        timeout_s: 3.0
+      - name: spread_right
+        joints: {torso_pitch: 0.8, r_hip_roll: 1.6, r_hip_yaw: -1.3, r_shoulder_pitch: -0.8,
+                 r_shoulder_roll: 2.2, r_elbow: 0.3}
+        rate: 0.8
+        wait: {converged_rad: 0.2, steady_radps: 0.3}
+        timeout_s: 3.0
+      - name: fold_right
+        joints: {r_knee: -2.1}
+        rate: 0.8
+        wait: {converged_rad: 0.2, steady_radps: 0.3}
+        timeout_s: 3.0
+      - name: side_sit
+        joints: {hip_pitch: 2.1, l_hip_roll: -0.3, torso_roll: 0.5, torso_pitch: 0.18,
+                 shoulder_pitch: -1.0, shoulder_roll: 0.515, shoulder_yaw: 0.26, elbow: 0.479}
+        rate: 0.8
+        wait: {converged_rad: 0.2, steady_radps: 0.3}
+        timeout_s: 3.0
+      - name: all_fours
+        base: all_fours
+        rate: 0.8
+        wait: {converged_rad: 0.25, steady_radps: 0.5, loaded: [left_arm, right_arm]}
+        timeout_s: 3.0
+
+provenance:
+  - values: [all_fours_to_sitting]
+    command: >-
+      not searched: keyframes found by hand in scratch simulations (render and look, measure
+      root height, tilt, pads and self-contacts after each keyframe), on start seed 0
+      (runs.seeds.TUNING_SEEDS), iCubGazeboV2_5, nominal physics
+    seeds: start seed 0 (tuning seeds); no held-out seed or randomized draw looked at
+    date: "2026-12-17"
+    objective: >-
+      Not a number: the transition ends in its posture band with only the allowed bodies on
+      the floor and no fall; checked with icub-cpg transition all-fours sitting --seed 0
+      (8.1 s; its legs brush the forearms while they swing in, ~165 N)
+    commit: "2922caf 'Posture transitions: keyframe manager ...' (legs_up/sit waits and the dropped elbows keyframe: ab557f8)"
+  - values: [sitting_to_all_fours]
+    command: >-
+      not searched: the infants' side-sit path (seed Fig. 12) found by hand in scratch
+      simulations (/tmp scripts: render top and side views after each keyframe, measure root
+      height, tilt, pads, self-contacts per body pair), 15 variants on start seed 0, then
+      checked with MUJOCO_GL=egl icub-cpg transition sitting all-fours --seed S --json for
+      S in 0-3 (runs.seeds.TUNING_SEEDS), iCubGazeboV2_5, nominal physics.  The fold-left-first
+      order, then the right leg spread with the right arm raised out of its way, then its
+      knee, then the lean onto both hands (the side-sit), then all fours; the side_sit and
+      all_fours keyframes are the side-sit round trip found from all fours (docs/transitions.md)
+    seeds: >-
+      start seeds 0-3 (tuning seeds); tuning randomized draws 0 and 1 (seed 0) looked at
+      after the choice: both fall backwards at fold_right (3.3-3.6 s); no held-out seed
+      looked at before the report
+    date: "2026-12-17"
+    objective: >-
+      Not a number: ends on all fours (root in band, only allowed bodies on the floor), no
+      fall, <= 8 s.  Seeds 0-3: all succeed, 6.38-6.64 s, root 0.361 m, self-contact 152-232 N
+      (the folded left shin and foot against the left forearm and hand while leaning over;
+      target <= 20 N not met)
+    commit: this entry's commit ('sitting -> all fours through the side-sit ...')
