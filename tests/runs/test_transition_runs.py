@@ -92,7 +92,9 @@ def test_crawl_stop_and_sit_down_hands_over_without_a_jump(monkeypatch) -> None:
         k = int(np.searchsorted(t, start))
         around = step[max(0, k - 2) : k + 20].max()
         assert around <= crawling, f"{name}: {around:.3f} rad in one tick"
-        assert around < 0.04, name
+    # the sit-down starts from a still body: its first ticks move far less than the crawl
+    k = int(np.searchsorted(t, relay.handovers[2][1]))
+    assert step[max(0, k - 2) : k + 20].max() < 0.04
     stop_s = relay.handovers[2][1] - relay.handovers[1][1]
     assert 0.1 < stop_s < 5.0  # the rhythms decayed (mu < 0) before the hand-over
 

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from icub_cpg.behaviors.crawl import Crawler
-from icub_cpg.behaviors.crawl_dofs import PITCH, PITCH_SLICE, SLAVE_LIFT
+from icub_cpg.behaviors.crawl_dofs import PITCH, PITCH_SLICE
 from icub_cpg.behaviors.loop import Behavior
 from icub_cpg.robot.protocol import Reading, Robot
 
@@ -80,11 +80,16 @@ class Relay:
 
 
 class CrawlStop:
-    """Stop a running :class:`Crawler` (a behaviour): its step amplitude and Eq 15 lifts go to
-    zero and every rhythm is switched off with ``mu = mu_off`` (rad^2, < 0), so that it decays
-    through the primitives (``x - y`` shrinks at the rate ``a (|mu| + r^2)``) onto the
-    all-fours goals; ``still`` turns True once every rhythm's offset ``|x - y|`` is below
-    ``rest_rad`` (rad) and no joint moves faster than ``rest_radps`` (rad/s).
+    """Stop a running :class:`Crawler` (a behaviour): the heading hold and the start-up ramp are
+    switched off and every rhythm with ``mu = mu_off - kappa / (2 a)`` (rad^2, < 0), so that it
+    decays through the primitives (``x - y`` shrinks at the rate ``a (|mu| + r^2)``) onto the
+    all-fours goals.  ``kappa`` is the largest row sum of the couplings' magnitudes and ``a`` the
+    Hopf rate: locked together, Eq 13 holds ``r^2 = mu + kappa / (2 a)``, so a ``mu`` above
+    ``-kappa / (2 a)`` would leave the coupled rhythms running on a small orbit.
+    the Eq 15 lifts keep their gains and fade with the oscillators' ``z`` (setting them to zero
+    at once would drop a swinging hand's lift in one tick); ``still`` turns True once every
+    rhythm's offset ``|x - y|`` is below ``rest_rad`` (rad) and no joint moves faster than
+    ``rest_radps`` (rad/s).
 
     (The crawler's own switch-off value, ``MU_OFF = -1``, would pull ``x`` onto ``y`` within two
     control ticks at the crawl's Hopf rate: a jump in the targets.)"""
@@ -100,12 +105,15 @@ class CrawlStop:
         self.still = False
 
     def start(self, robot: Robot, reading: Reading) -> None:
-        # the crawler keeps running: no restart, no new start state
-        off = {name: 0.0 for name in SLAVE_LIFT}
-        self.crawler.set_params(self.crawler.with_changes(step_amplitude=0.0, ramp_s=0.0,
-                                                          heading_gain=0.0, **off))  # fmt: skip
-        assert self.crawler.mp is not None, "the crawler must be running"
-        self.crawler.mp.set_dofs(PITCH, mu=[self.mu_off] * len(PITCH))
+        # the crawler keeps running: no restart, no new start state; the step amplitude stays
+        # (the Eq 15 gains are lift / amplitude), only the rhythms' mu goes below zero
+        self.crawler.set_params(self.crawler.with_changes(ramp_s=0.0, heading_gain=0.0,
+                                                          turn=0.0))  # fmt: skip
+        mp = self.crawler.mp
+        assert mp is not None, "the crawler must be running"
+        kappa = float(np.abs(mp.get("coupling")).sum(axis=-1).max())
+        mu = self.mu_off - kappa / (2.0 * self.crawler.params.hopf_rate)
+        mp.set_dofs(PITCH, mu=[mu] * len(PITCH))
 
     def update(self, reading: Reading) -> np.ndarray:
         out = self.crawler.update(reading)

@@ -54,9 +54,9 @@ REST_RAD = 0.02
 REST_RADPS = 0.5
 """... and no joint moves faster than this (rad/s)."""
 STOP_MU = -0.04
-"""``mu`` (rad^2) a stopped crawl's rhythms are switched off with: their offsets decay at the
-rate ``a (|mu| + r^2)``: about 7/s at the start of the default crawl (Hopf rate 41), 1.6/s at
-the end."""
+"""``mu`` (rad^2) below the couplings' hold a stopped crawl's rhythms are switched off with
+(:class:`~icub_cpg.behaviors.relay.CrawlStop`): their offsets then decay at the rate
+``a (|mu| + r^2)``, a few per second, instead of within two ticks (``MU_OFF``)."""
 STOP_TIMEOUT_S = 5.0
 """Longest wait (s) for a stopped crawl to come to rest before handing over anyway."""
 
