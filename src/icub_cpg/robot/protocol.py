@@ -18,6 +18,10 @@ as ``SafeRobot``, on the wrapped ``robot.robot``:
   ground).
 * :class:`Kinematics` may also offer ``pose(q, frame)`` and ``solve(frame, target, q0, joints)``
   (inverse kinematics); see :class:`InverseKinematics`.
+* :class:`StanceKinematics` (on the kinematics): whole-body inverse kinematics of a body
+  standing free on its supports (the base moves too), in the world frame of
+  ``Reading.base_pos``: hold some points, reach with another, keep the centre of mass over
+  the supports.
 """
 
 from __future__ import annotations
@@ -69,6 +73,66 @@ class InverseKinematics(Protocol):
     ) -> np.ndarray:
         """Joint angles (every joint; those not in ``joints`` keep their ``q0`` value) that put
         ``frame``'s origin at ``target`` (root frame, m), or as close as the limits allow."""
+        ...
+
+
+@dataclass(frozen=True)
+class StanceSolution:
+    """A whole-body configuration: joint angles ``q`` (every joint), the root link's pose
+    (``base_pos`` m, ``base_quat`` w x y z, world), the reach point's remaining distance
+    ``error`` (m, 0 without one), the worst support drift ``support_error`` (m) and the centre
+    of mass ``com`` (world, m)."""
+
+    q: np.ndarray
+    base_pos: np.ndarray
+    base_quat: np.ndarray
+    error: float
+    support_error: float
+    com: np.ndarray
+
+
+@runtime_checkable
+class StanceKinematics(Protocol):
+    """Optional extras of a :class:`Kinematics`: whole-body IK on supports, free base.
+
+    Positions are in the world frame in which the backend reports ``Reading.base_pos``
+    (z up, the floor at z = 0)."""
+
+    @property
+    def support_frames(self) -> Mapping[str, str]:
+        """Limb name (``left_arm``, ...) -> the frame whose origin is that limb's point on
+        the ground (the hands' is the palm)."""
+        ...
+
+    def world_point(
+        self, q: np.ndarray, base_pos: np.ndarray, base_quat: np.ndarray, frame: str
+    ) -> np.ndarray:
+        """World position (m) of ``frame``'s origin with joint angles ``q`` and this base."""
+        ...
+
+    def com(self, q: np.ndarray, base_pos: np.ndarray, base_quat: np.ndarray) -> np.ndarray:
+        """World position (m) of the centre of mass."""
+        ...
+
+    def solve_stance(
+        self,
+        q0: np.ndarray,
+        base_pos: np.ndarray,
+        base_quat: np.ndarray,
+        joints: Sequence[str],
+        supports: Mapping[str, np.ndarray],
+        reach: tuple[str, np.ndarray] | None = None,
+        com_xy: np.ndarray | None = None,
+        com_polygon: np.ndarray | None = None,
+        com_margin: float = 0.0,
+        palm_down: str | None = None,
+        iters: int = 60,
+    ) -> StanceSolution:
+        """Move the base and ``joints`` from ``q0`` and this base: each ``supports`` frame
+        held at its world point, ``reach`` = (frame, world target) approached (the closest
+        point the limits allow), the centre of mass pulled over ``com_xy`` and kept
+        ``com_margin`` (m) inside ``com_polygon`` ((k, 2) world x, y), ``palm_down``'s z axis
+        turned towards the floor."""
         ...
 
 

@@ -17,6 +17,13 @@ previous solution for a target that moved by millimetres) converges in 2-5 itera
 Positions are in the world frame here; :class:`~icub_cpg.sim.kinematics.SimKinematics` converts from
 the robot's root frame.
 
+:class:`StanceIK` is the whole-body version for a free-standing robot (the root link's free
+joint moves too): chosen points held at world positions (``supports``: equality constraints),
+one point sent to a target (``reach``, cost 1), the centre of mass pulled over a point of the
+floor (``com_xy``, ``com_cost``, horizontal only), optionally a frame's z axis turned to point
+straight down (``palm_down``, ``palm_cost``: a palm laid flat on the floor), and the posture
+task as above.  On all fours this moves the body over three limbs and reaches with the fourth.
+
 The drum stand's stick tips (``sim.drumstand``) also have a plain solver, :func:`reach_ik`:
 the best of uniform samples of the 7 arm joints within their limits (:func:`reach_samples`,
 tips by ``mj_kinematics``; 20000 samples span x -0.65..0.71, z 0.09..1.45 m in the world,
@@ -26,7 +33,7 @@ with joint clipping; every other joint stays in ``DRUM_POSTURE``.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 
 import mink
@@ -36,7 +43,16 @@ import numpy as np
 from icub_cpg.sim.drumstand import DRUM_POSTURE
 from icub_cpg.sim.util import set_joints
 
-__all__ = ["ARM_JOINTS", "IKResult", "PointIK", "frame_of", "reach_ik", "reach_samples"]
+__all__ = [
+    "ARM_JOINTS",
+    "IKResult",
+    "PointIK",
+    "StanceIK",
+    "StanceResult",
+    "frame_of",
+    "reach_ik",
+    "reach_samples",
+]
 
 
 @dataclass(frozen=True)
@@ -98,8 +114,12 @@ class PointIK:
 
     def point(self, frame: str) -> np.ndarray:
         """World position of ``frame`` in the current configuration."""
+        return self.point_in(self.configuration, frame)
+
+    def point_in(self, configuration: mink.Configuration, frame: str) -> np.ndarray:
+        """World position of ``frame`` in ``configuration``."""
         kind = frame_of(self.model, frame)
-        data = self.configuration.data
+        data = configuration.data
         if kind == "site":
             return data.site(frame).xpos.copy()
         if kind == "geom":
@@ -151,6 +171,247 @@ class PointIK:
             err = float(np.linalg.norm(self.point(frame) - target))
             it += 1
         return IKResult(qpos=self.configuration.q.copy(), error=err, iterations=it)
+
+
+_JAC = {"site": mujoco.mj_jacSite, "geom": mujoco.mj_jacGeom, "body": mujoco.mj_jacBody}
+_POS = {"site": "site_xpos", "geom": "geom_xpos", "body": "xpos"}
+_OBJ = {"site": mujoco.mjtObj.mjOBJ_SITE, "geom": mujoco.mjtObj.mjOBJ_GEOM,
+        "body": mujoco.mjtObj.mjOBJ_BODY}  # fmt: skip
+
+
+class PointTask(mink.Task):
+    """A point of the body at a world position: error ``p(q) - target`` (m, world axes),
+    Jacobian the point's translational one.  Unlike a position-only ``mink.FrameTask``, it
+    has 3 rows, so it can also be an equality constraint (a support that must not move)."""
+
+    def __init__(self, model: mujoco.MjModel, frame: str, cost: float = 1.0) -> None:
+        super().__init__(cost=np.full(3, float(cost)))
+        self.kind = frame_of(model, frame)
+        self.id = mujoco.mj_name2id(model, _OBJ[self.kind], frame)
+        self.target = np.zeros(3)
+        self._jac = np.zeros((3, model.nv))
+
+    def set_target(self, target: np.ndarray) -> None:
+        """Where the point must be (world, m)."""
+        self.target = np.asarray(target, dtype=float).copy()
+
+    def position(self, configuration: mink.Configuration) -> np.ndarray:
+        """The point's world position in ``configuration``."""
+        return getattr(configuration.data, _POS[self.kind])[self.id].copy()
+
+    def compute_error(self, configuration: mink.Configuration) -> np.ndarray:
+        return self.position(configuration) - self.target
+
+    def compute_jacobian(self, configuration: mink.Configuration) -> np.ndarray:
+        _JAC[self.kind](configuration.model, configuration.data, self._jac, None, self.id)
+        return self._jac.copy()
+
+
+class ComPolygonLimit(mink.Limit):
+    """The horizontal centre of mass kept ``margin`` (m) inside a convex polygon of the floor
+    (the support polygon): ``n_i . (c + J_c dq) <= b_i - margin`` for each edge ``i``, with
+    ``n_i`` its outward normal.  Where the centre of mass is already outside, the row asks it
+    back at a rate no faster than a dead-beat step (mink's limits are first order too)."""
+
+    def __init__(self, model: mujoco.MjModel) -> None:
+        self.model = model
+        self.polygon: np.ndarray | None = None
+        self.margin = 0.0
+        self._jac = np.zeros((3, model.nv))
+
+    def set_polygon(self, points: np.ndarray | None, margin: float = 0.0) -> None:
+        """``points``: (k, 2) world x, y of the support points (any order; their convex hull is
+        used, k >= 3), or None to switch the limit off."""
+        if points is None:
+            self.polygon = None
+            return
+        p = np.asarray(points, dtype=float)[:, :2]
+        c = p.mean(axis=0)
+        order = np.argsort(np.arctan2(p[:, 1] - c[1], p[:, 0] - c[0]))
+        self.polygon, self.margin = p[order], float(margin)
+
+    def compute_qp_inequalities(
+        self, configuration: mink.Configuration, dt: float
+    ) -> mink.limits.Constraint:
+        if self.polygon is None:
+            return mink.limits.Constraint()
+        m, d = configuration.model, configuration.data
+        mujoco.mj_jacSubtreeCom(m, d, self._jac, 1)
+        com = d.subtree_com[1][:2]
+        G, h = [], []
+        poly = self.polygon
+        for a, b in zip(poly, np.roll(poly, -1, axis=0), strict=True):
+            edge = b - a
+            n = np.array([edge[1], -edge[0]]) / np.linalg.norm(edge)  # outward (ccw polygon)
+            G.append(n @ self._jac[:2])
+            h.append(float(n @ (a - com)) - self.margin)
+        return mink.limits.Constraint(G=np.array(G), h=np.array(h))
+
+
+@dataclass(frozen=True)
+class StanceResult:
+    """Outcome of a :meth:`StanceIK.solve`: ``qpos`` (the model's full vector, free joint
+    included), the reach point's remaining distance (m; 0 without a reach), the worst support
+    drift (m), the centre of mass (world, m) and the iterations run."""
+
+    qpos: np.ndarray
+    error: float
+    support_error: float
+    com: np.ndarray
+    iterations: int
+
+
+class StanceIK:
+    """Whole-body position IK on supports, free base (see the module docstring).
+
+    ``com_cost``: weight of the horizontal centre-of-mass task relative to the reach point's
+    (1 per m); ``palm_cost``: of the palm-down axis task (per unit of axis misalignment), and
+    ``palm_gain`` (0-1) its task gain; ``posture_cost``: of the pull towards the start
+    configuration (per rad).  The defaults were compared on all fours, tuning seed 0, the left
+    palm sent 0.1-0.3 m ahead on the floor with the COM over the other three limbs: a COM
+    cost of 10 or 1 held the body back (0.3 m ahead ended 6-11 cm short) where 0.1 with the
+    support polygon as a limit ended 8 mm short; a palm cost of 0.1 at gain 1 made steps too
+    large for the linearised supports to hold (15 cm support drift), at gain 0.3 none.
+    """
+
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        dt: float = 0.1,
+        posture_cost: float = 1e-2,
+        com_cost: float = 0.1,
+        palm_cost: float = 0.1,
+        palm_gain: float = 0.3,
+        limit_margin: float = 0.02,
+        damping: float = 1e-6,
+    ) -> None:
+        if model.jnt_type[0] != mujoco.mjtJoint.mjJNT_FREE:
+            raise ValueError("model: StanceIK needs a free-floating root (a free joint first)")
+        self.model = model
+        self.dt = float(dt)
+        self.damping = float(damping)
+        self.configuration = mink.Configuration(model)
+        self.posture = mink.PostureTask(model, cost=posture_cost)
+        self.com = mink.ComTask(cost=[com_cost, com_cost, 0.0])
+        self.palm_cost = float(palm_cost)
+        self.palm_gain = float(palm_gain)
+        self.support_polygon = ComPolygonLimit(model)
+        self.limits = [mink.ConfigurationLimit(model, min_distance_from_limits=limit_margin),
+                       self.support_polygon]  # fmt: skip
+        self._point = PointIK(model)  # its frozen-DoF constraints are reused
+        self._axis: dict[str, mink.AxisAlignTask] = {}
+        self._points: dict[str, PointTask] = {}
+
+    def _task(self, frame: str) -> PointTask:
+        task = self._points.get(frame)
+        if task is None:
+            task = self._points[frame] = PointTask(self.model, frame)
+        return task
+
+    def _down(self, frame: str) -> mink.AxisAlignTask:
+        task = self._axis.get(frame)
+        if task is None:
+            kind = frame_of(self.model, frame)
+            task = mink.AxisAlignTask(
+                frame,
+                kind,
+                axis=(0.0, 0.0, 1.0),
+                cost=self.palm_cost,
+                gain=self.palm_gain,
+                lm_damping=1.0,
+            )
+            task.set_target([0.0, 0.0, -1.0])
+            self._axis[frame] = task
+        return task
+
+    def solve(
+        self,
+        qpos0: np.ndarray,
+        joints: Sequence[str],
+        supports: Mapping[str, np.ndarray],
+        reach: tuple[str, np.ndarray] | None = None,
+        com_xy: np.ndarray | None = None,
+        palm_down: str | None = None,
+        com_polygon: np.ndarray | None = None,
+        com_margin: float = 0.0,
+        iters: int = 60,
+        tol: float = 2e-4,
+        min_progress: float = 1e-5,
+    ) -> StanceResult:
+        """Move the free base and ``joints`` from ``qpos0`` (full vector): ``supports`` (frame ->
+        world point, m) held, ``reach`` (frame, world target) approached, the centre of mass
+        pulled over ``com_xy`` (world x, y), ``palm_down``'s z axis turned down; with
+        ``com_polygon`` ((k, 2) world x, y, k >= 3) the centre of mass is held ``com_margin``
+        (m) inside its convex hull.  Stops when the reach point is within ``tol`` (m) and the
+        centre of mass within ``tol`` of ``com_xy``, when an iteration improves neither by
+        ``min_progress`` (m; after at least 3), when a step has no QP solution, or after
+        ``iters``."""
+        q0 = np.asarray(qpos0, dtype=float).copy()
+        if q0.shape != (self.model.nq,) or not np.all(np.isfinite(q0)):
+            raise ValueError(f"qpos0: expected {self.model.nq} finite values, got {q0.shape}")
+        dofs = list(range(6))  # the free joint's
+        for name in joints:
+            jid = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_JOINT, name)
+            if jid < 0:
+                raise ValueError(f"joints: unknown joint {name!r}")
+            dofs.append(int(self.model.jnt_dofadr[jid]))
+        lo, hi = self.model.jnt_range.T
+        lim = self.model.jnt_limited.astype(bool)
+        adr = self.model.jnt_qposadr
+        q0[adr[lim]] = np.clip(q0[adr[lim]], lo[lim] + 1e-6, hi[lim] - 1e-6)
+        cfg = self.configuration
+        cfg.update(q0)
+        self.posture.set_target(q0)
+        constraints: list = [self._point._frozen(dofs)]
+        held = []
+        for frame, point in supports.items():
+            task = PointTask(self.model, frame)  # one per support: a frame may also reach
+            task.set_target(np.asarray(point, dtype=float))
+            held.append(task)
+        constraints.extend(held)
+        tasks: list = [self.posture]
+        reach_task = None
+        if reach is not None:
+            target = np.asarray(reach[1], dtype=float)
+            if target.shape != (3,) or not np.all(np.isfinite(target)):
+                raise ValueError(f"reach: expected 3 finite coordinates, got {target!r}")
+            reach_task = self._task(reach[0])
+            reach_task.set_target(target)
+            tasks.append(reach_task)
+        if com_xy is not None:
+            self.com.set_target(np.array([com_xy[0], com_xy[1], 0.0]))
+            tasks.append(self.com)
+        if palm_down is not None:
+            tasks.append(self._down(palm_down))
+        self.support_polygon.set_polygon(com_polygon, com_margin)
+
+        def errors() -> tuple[float, float]:
+            e = 0.0
+            if reach_task is not None:
+                e = float(np.linalg.norm(reach_task.compute_error(cfg)))
+            c = 0.0
+            if com_xy is not None:
+                c = float(np.linalg.norm(cfg.data.subtree_com[1][:2] - np.asarray(com_xy)))
+            return e, c
+
+        it = 0
+        e, c = errors()
+        while it < iters and (e > tol or c > tol):
+            try:
+                v = mink.solve_ik(cfg, tasks, self.dt, "daqp", damping=self.damping,
+                                  limits=self.limits, constraints=constraints)  # fmt: skip
+            except mink.NoSolutionFound:
+                break
+            cfg.integrate_inplace(v, self.dt)
+            e1, c1 = errors()
+            it += 1
+            stalled = e - e1 < min_progress and c - c1 < min_progress
+            e, c = e1, c1
+            if stalled and it >= 3:
+                break
+        drift = max((float(np.linalg.norm(t.compute_error(cfg))) for t in held), default=0.0)
+        return StanceResult(qpos=cfg.q.copy(), error=e, support_error=drift,
+                            com=cfg.data.subtree_com[1].copy(), iterations=it)  # fmt: skip
 
 
 # ----------------------------------------------------------------------------- stick tips

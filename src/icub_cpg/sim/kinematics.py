@@ -2,10 +2,22 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 
 import mujoco
 import numpy as np
+
+from icub_cpg.robot.protocol import StanceSolution
+from icub_cpg.sim.pads import PALM_SITE
+
+SUPPORT_FRAMES: Mapping[str, str] = {
+    "left_arm": PALM_SITE["left"],
+    "right_arm": PALM_SITE["right"],
+    "left_leg": "pad_left_leg",
+    "right_leg": "pad_right_leg",
+}
+"""Each limb's point on the ground on all fours: the palms (``sim.pads.PALM_SITE``) and the
+centres of the knee pads (``sim.pads``)."""
 
 
 class SimKinematics:
@@ -17,6 +29,7 @@ class SimKinematics:
         self.qpos_adr = qpos_adr
         self.free = model.jnt_type[0] == mujoco.mjtJoint.mjJNT_FREE
         self._ik = None
+        self._stance = None
         self.last_error = float("nan")  # remaining distance (m) of the last solve()
         self._posed: np.ndarray | None = None  # the q whose kinematics self.data holds
         self._frames: dict[str, tuple[int, int]] = {}  # frame name -> (kind, id)
@@ -96,3 +109,65 @@ class SimKinematics:
         res = self._ik.solve(frame, world, d.qpos.copy(), joints, tol=tol)
         self.last_error = res.error
         return res.qpos[self.qpos_adr].copy()
+
+    # ------------------------------------------------------------ whole body (StanceKinematics)
+    @property
+    def support_frames(self) -> Mapping[str, str]:
+        return SUPPORT_FRAMES
+
+    def _world_qpos(self, q: np.ndarray, base_pos: np.ndarray, base_quat: np.ndarray):
+        qpos = self._qpos(np.asarray(q, float))
+        if not self.free:
+            raise ValueError("base_pos: this model has no free-floating base")
+        qpos[0:3] = base_pos
+        qpos[3:7] = np.asarray(base_quat, float) / np.linalg.norm(base_quat)
+        return qpos
+
+    def world_point(
+        self, q: np.ndarray, base_pos: np.ndarray, base_quat: np.ndarray, frame: str
+    ) -> np.ndarray:
+        """World position (m) of ``frame`` with joint angles ``q`` and the root at this pose."""
+        d = self.data
+        d.qpos[:] = self._world_qpos(q, base_pos, base_quat)
+        mujoco.mj_kinematics(self.model, d)
+        self._posed = None
+        return self._frame(frame)[0].copy()
+
+    def com(self, q: np.ndarray, base_pos: np.ndarray, base_quat: np.ndarray) -> np.ndarray:
+        """World position (m) of the robot's centre of mass."""
+        d = self.data
+        d.qpos[:] = self._world_qpos(q, base_pos, base_quat)
+        mujoco.mj_kinematics(self.model, d)
+        mujoco.mj_comPos(self.model, d)
+        self._posed = None
+        return d.subtree_com[self._root].copy()
+
+    def solve_stance(
+        self,
+        q0: np.ndarray,
+        base_pos: np.ndarray,
+        base_quat: np.ndarray,
+        joints: Sequence[str],
+        supports: Mapping[str, np.ndarray],
+        reach: tuple[str, np.ndarray] | None = None,
+        com_xy: np.ndarray | None = None,
+        com_polygon: np.ndarray | None = None,
+        com_margin: float = 0.0,
+        palm_down: str | None = None,
+        iters: int = 60,
+    ) -> StanceSolution:
+        """Whole-body IK on supports by :class:`icub_cpg.sim.ik.StanceIK` (mink)."""
+        from icub_cpg.sim.ik import StanceIK
+
+        if self._stance is None:
+            self._stance = StanceIK(self.model)
+        res = self._stance.solve(
+            self._world_qpos(q0, base_pos, base_quat), joints, supports, reach=reach,
+            com_xy=com_xy, palm_down=palm_down, com_polygon=com_polygon,
+            com_margin=com_margin, iters=iters,
+        )  # fmt: skip
+        return StanceSolution(
+            q=res.qpos[self.qpos_adr].copy(), base_pos=res.qpos[0:3].copy(),
+            base_quat=res.qpos[3:7].copy(), error=res.error,
+            support_error=res.support_error, com=res.com,
+        )  # fmt: skip

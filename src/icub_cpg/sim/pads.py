@@ -26,6 +26,7 @@ __all__ = [
     "GROUND_POINTS",
     "PAD_BODY",
     "PAD_REFERENCE_POSTURE",
+    "PALM_SITE",
     "add_pads",
 ]
 
@@ -34,6 +35,10 @@ PAD_BODY = {
     "left_leg": "l_lower_leg", "right_leg": "r_lower_leg",
 }  # fmt: skip
 """The body carrying each limb's pad."""
+PALM_SITE = {"left": "l_palm", "right": "r_palm"}
+"""The palm of each hand: a site at the centre of the hand pad's outer face (the face that
+meets the floor on all fours), on ``l_hand`` / ``r_hand``, mirror images left and right.  A
+reach puts this point on its target (``behaviors.reach``)."""
 HAND_PAD_SIZE = (0.05, 0.08)  # across palm, along fingers [m]
 KNEE_PAD_SIZE = (0.02, 0.17)  # across shin, along shin [m]
 PAD_THICKNESS = 0.01
@@ -67,7 +72,8 @@ ALL_FOURS_ROOT_QUAT = (0.0, np.sqrt(0.5), 0.0, np.sqrt(0.5))
 
 def add_pads(spec: mujoco.MjSpec) -> None:
     """Add the four touch pads ``pad_<limb>`` to ``spec`` (its ``<body>_col`` primitives
-    fitted), facing down in ``PAD_REFERENCE_POSTURE`` (see the module docstring)."""
+    fitted), facing down in ``PAD_REFERENCE_POSTURE`` (see the module docstring), and the
+    palm sites :data:`PALM_SITE` on the hand pads."""
     model1 = spec.compile()
     data1 = mujoco.MjData(model1)
     set_qpos(model1, data1, PAD_REFERENCE_POSTURE, ALL_FOURS_ROOT_QUAT)
@@ -114,3 +120,9 @@ def add_pads(spec: mujoco.MjSpec) -> None:
             size=[across / 2, along / 2, PAD_THICKNESS / 2], pos=pad_center, quat=pquat,
             rgba=list(PAD_RGBA), density=0.0, group=2,
         )  # fmt: skip
+        if limb.endswith("arm"):  # the palm: the middle of the pad's outer face
+            side = "left" if limb.startswith("left") else "right"
+            spec.body(body).add_site(
+                name=PALM_SITE[side], pos=center + normal * (PAD_THICKNESS - PAD_SINK),
+                quat=pquat, size=[0.005, 0.005, 0.005], group=4,
+            )  # fmt: skip

@@ -21,7 +21,7 @@ from icub_cpg.sim.drums import PEDAL_SIZE, marker_offset, marker_size, move_drum
 from icub_cpg.sim.floor import floor_normal
 from icub_cpg.sim.kinematics import SimKinematics
 from icub_cpg.sim.model import TIMESTEP, ModelInfo, TouchReader
-from icub_cpg.sim.pads import GROUND_POINTS
+from icub_cpg.sim.pads import GROUND_POINTS, PALM_SITE
 from icub_cpg.sim.randomize import PhysicsDraw, apply_physics, draw_physics, noisy_touch
 from icub_cpg.sim.worlds import DrumStand, Flat, World, build_world, initial_state
 
@@ -362,6 +362,27 @@ class SimRobot:
                 other = c.geom2 if c.geom1 == self._floor else c.geom1
                 names.add(m.body(m.geom_bodyid[other]).name)
         return sorted(names)
+
+    def palm_position(self, hand: str) -> np.ndarray:
+        """Where the ``left`` or ``right`` palm (``sim.pads.PALM_SITE``) is now, world frame (m):
+        the physics' answer, for measuring a reach."""
+        if hand not in PALM_SITE:
+            raise ValueError(f"hand: expected left or right, got {hand!r}")
+        return self.data.site(PALM_SITE[hand]).xpos.copy()
+
+    def set_mark(self, pos: np.ndarray) -> None:
+        """Move the reach mark (a world built with ``Flat(mark=True)``) to ``pos`` (world, m):
+        the disc's underside at ``pos``, so that a mark at floor height lies on the floor."""
+        from icub_cpg.sim.worlds import MARK_THICKNESS
+
+        bid = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, "reach_mark")
+        if bid < 0:
+            raise ValueError("set_mark: this world has no reach mark (Flat(mark=True))")
+        p = np.array(pos, dtype=float)
+        if p.shape != (3,) or not np.all(np.isfinite(p)):
+            raise ValueError(f"pos: expected 3 finite coordinates, got {pos!r}")
+        p[2] += MARK_THICKNESS / 2
+        self.data.mocap_pos[self.model.body_mocapid[bid]] = p
 
     def upright_cosine(self) -> float:
         """Cosine between the root link's z axis and the floor normal (1: trunk upright)."""

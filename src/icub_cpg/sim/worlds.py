@@ -4,8 +4,11 @@ World options are frozen dataclasses, validated on construction (``ValueError`` 
 field).  ``build_world(world)`` returns a compiled ``mujoco.MjModel``; ``initial_state(model,
 world)`` an ``MjData`` with the robot placed.
 
-* ``Flat(objects=())``: the robot model's plane floor, sliding friction 1.0 (torsional 0.005,
-  rolling 0.0001, ``condim`` 3; see ``model.FLOOR_FRICTION``).
+* ``Flat(objects=(), mark=False)``: the robot model's plane floor, sliding friction 1.0
+  (torsional 0.005, rolling 0.0001, ``condim`` 3; see ``model.FLOOR_FRICTION``).  ``mark``:
+  a reach target drawn in the world, a red disc of radius ``MARK_RADIUS`` (the reach
+  tolerance) on a mocap body ``reach_mark``, visual only (contype 0), that
+  ``SimRobot.set_mark`` moves (it starts 1 m under the floor, out of sight).
 * ``Slope(degrees, objects=())``: the same floor rotated about world y so that the height grows
   along +x (the crawling direction of ``initial_state``) for ``degrees`` > 0 (uphill).
   Range [-20, 20] deg.  The floor normal is ``(-sin a, 0, cos a)`` (``sim.floor``).
@@ -95,6 +98,9 @@ DRUM_DEPTH = (0.01, 0.6)
 PEDAL_GAP = (0.0, 0.1)  # a pedal's top below its sole
 ROOT_HEIGHT = (0.45, 1.5)  # the drummer's root link above the floor
 STICK_LENGTH = (0.1, 0.6)
+MARK_RADIUS = 0.02  # the reach mark's disc [m]: drawn the size of behaviors.reach.REACH_TOL
+MARK_THICKNESS = 0.002  # [m]
+MARK_RGBA = (0.9, 0.1, 0.1, 1.0)
 _BUILDERS = (aruco, drums, drumstand, floor)  # besides this file: what a world's model holds
 
 
@@ -155,9 +161,11 @@ def _objects(value) -> tuple:
 
 @dataclass(frozen=True)
 class Flat:
-    """Plane floor, sliding friction 1.0 (``model.FLOOR_FRICTION``), plus optional objects."""
+    """Plane floor, sliding friction 1.0 (``model.FLOOR_FRICTION``), plus optional objects
+    and an optional reach mark (``mark``, see the module docstring)."""
 
     objects: tuple = ()
+    mark: bool = False
 
     def __post_init__(self):
         object.__setattr__(self, "objects", _objects(self.objects))
@@ -260,11 +268,23 @@ def _world_spec(world: World, robot: str) -> mujoco.MjSpec:
             kind = "target" if isinstance(obj, Target) else "obstacle"
             solid = not isinstance(obj, Target) or obj.solid
             add_object(spec, obj, obj.name or f"{kind}_{i}", solid, degrees)
+        if isinstance(world, Flat) and world.mark:
+            _add_mark(spec)
     elif isinstance(world, DrumStand):
         add_drumstand(spec, world)
     else:
         raise TypeError(f"unknown world {world!r}")
     return spec
+
+
+def _add_mark(spec: mujoco.MjSpec) -> None:
+    """The reach mark: a visual disc on a mocap body, hidden under the floor until moved."""
+    body = spec.worldbody.add_body(name="reach_mark", mocap=True, pos=[0.0, 0.0, -1.0])
+    body.add_geom(
+        name="reach_mark", type=mujoco.mjtGeom.mjGEOM_CYLINDER,
+        size=[MARK_RADIUS, MARK_THICKNESS / 2, 0.0], rgba=list(MARK_RGBA),
+        contype=0, conaffinity=0, density=0.0, group=0,
+    )  # fmt: skip
 
 
 def _world_key(world: World, robot: str) -> str:
