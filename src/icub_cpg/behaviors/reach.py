@@ -1,0 +1,446 @@
+"""Reaching: a Cartesian target -> inverse kinematics -> goals of the discrete primitives.
+
+The seed's "Reaching" paragraph: the target's position "is transformed into joint angles
+through the inverse kinematics module" (iKin there, ``mink`` here through the robot's
+kinematics), and "when stopping or reaching, the oscillations are switched off and all the
+produced trajectories are discrete": every joint is a discrete primitive (Eqs 3-5, ``mu`` =
+``MU_OFF``) and the manager only sets goals; the primitives produce the trajectories.
+
+Frames.  A target is given in the robot's *start frame*: x forward, y left, z up, origin on
+the floor (z = 0 of the world in which the robot reports ``Reading.base_pos``) under the root
+link at the start (:func:`start_frame`).  A target at z = 0 is a mark on the floor.  The palm
+is the point of the hand that must touch the target: the robot's ``support_frames`` of the
+arms (in simulation the centre of the hand pad's outer face, ``sim.pads.PALM_SITE``).
+
+Sitting: one arm's seven joints move, and the three torso joints where the arm alone falls
+short
+(:class:`~icub_cpg.robot.protocol.InverseKinematics`, the base held).  On all fours
+(:class:`~icub_cpg.robot.protocol.StanceKinematics`, the whole body on its supports):
+
+1. ``shift``: the four limbs held where they are, the centre of mass moved over the centroid
+   of the other three limbs' ground points; the hand may lift once its pad carries at most
+   ``LIFT_LOAD`` of the measured total pad load (``Reading.touch``) and the primitives have
+   arrived (``SETTLED_RAD``), or after ``SHIFT_TIMEOUT_S`` (then ``warnings`` says so);
+2. ``lift``: three limbs held, the centre of mass kept ``COM_MARGIN_M`` inside their
+   triangle, the palm sent ``LIFT_HEIGHT_M`` above the mark, turned to face the floor;
+3. ``touch``: the same with the palm on the mark.
+
+In the last phase (``reach`` when sitting, ``touch`` on all fours) the target is followed:
+:meth:`Reach.set_target` moves it, and every tick the IK is re-solved from its previous
+solution (warm start) and the goals move without restarting the primitives' go command
+(``restart=False``), so the joint targets move smoothly.  The palm's measured position (the
+joint readings through the kinematics and the base pose) closes the loop: its error is
+integrated into the point the IK aims at (``CORRECTION_GAIN``, at most ``CORRECTION_MAX_M``).
+A target out of reach gives the closest point the limits allow (the IK's least-squares
+answer): :attr:`Reach.closest_point` and ``reachable`` False.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+from icub_cpg.cpg import MU_OFF, MotorPrimitives
+from icub_cpg.robot.icub import JOINT_NAMES, LIMBS, PARTS, posture_vector
+from icub_cpg.robot.protocol import (
+    InverseKinematics,
+    Kinematics,
+    Reading,
+    Robot,
+    StanceKinematics,
+    find,
+)
+
+__all__ = [
+    "HANDS",
+    "REACH_TOL",
+    "Reach",
+    "start_frame",
+    "to_start",
+    "to_world",
+]
+
+HANDS = ("left", "right")
+REACH_TOL = 0.02
+"""A target is reached when the palm is within this distance of it (m)."""
+GO_RATE = 1.5
+"""The discrete primitives' go-command rate ``d`` (1/s, Eq 3) while reaching: a movement
+arrives (99 %) in ~0.6 s, against ~1.3 s at the seed's ``d = 0.5`` (measured on one
+primitive, 10 ms steps), so that shifting, lifting and touching fit in 3 s."""
+SETTLED_RAD = 0.01
+"""A phase's movement has arrived when every primitive is this close to its goal (rad)."""
+LIFT_LOAD = 0.05
+"""Largest share of the measured total pad load on the reaching hand at which it may lift."""
+SHIFT_TIMEOUT_S = 1.5
+"""Longest wait for the weight to leave the reaching hand (s); then it lifts anyway."""
+LIFT_HEIGHT_M = 0.06
+"""How far above a floor mark the palm goes first (m): it does not drag on the floor."""
+VIA_TOL_M = 0.03
+"""The palm is over the mark when it is this close to the point above it (m)."""
+COM_MARGIN_M = 0.03
+"""How far inside the three supports' triangle the centre of mass is kept (m)."""
+CORRECTION_GAIN = 2.0
+"""Integral gain of the measured palm error into the IK's aim point (1/s)."""
+CORRECTION_MAX_M = 0.05
+"""Largest correction of the aim point (m)."""
+CORRECTION_DELAY_S = 0.8
+"""The correction starts this long after the last phase began (s): the transient is over."""
+TRACK_ITERS = 5
+"""IK iterations per tick while following a target (warm start)."""
+SOLVE_ITERS = 100
+"""IK iterations of a phase's first solve."""
+
+TORSO_AFTER_M = 0.005
+"""A seated reach moves the torso only when the arm alone ends farther than this (m) from
+the target: the torso's lean tips the seated body (the pelvis rolled back 20 deg and 6 cm
+when the IK used it freely, tuning seed 0)."""
+
+SIT_ARM = ("shoulder_pitch", "shoulder_roll", "shoulder_yaw", "elbow")
+"""An arm's shoulder and elbow joints (the seed's 4 actively controlled arm DoFs)."""
+ARM = (*SIT_ARM, "wrist_prosup", "wrist_pitch", "wrist_yaw")
+"""The arm joints a reach moves: with the wrists the palm gets near the chest (0.15 m from
+the shoulder), where the 4 shoulder and elbow joints alone fall short by up to 19 cm."""
+
+
+_UP = np.array([0.0, 0.0, 1.0])
+
+
+def _quat_matrix(quat: np.ndarray) -> np.ndarray:
+    w, x, y, z = np.asarray(quat, dtype=float) / np.linalg.norm(quat)
+    return np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+    ])  # fmt: skip
+
+
+def start_frame(base_pos: np.ndarray, base_quat: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The start frame of a robot whose root link is at ``base_pos`` / ``base_quat`` (world):
+    (origin, 3x3 rotation whose columns are the frame's x, y, z in the world).  x is the
+    robot's heading (the horizontal part of the root link's -x + z: forward whether seated,
+    where -x points forward, or on all fours, where z does), z the world's up."""
+    R = _quat_matrix(base_quat)
+    fwd = -R[:, 0] + R[:, 2]
+    heading = math.atan2(fwd[1], fwd[0])
+    c, s = math.cos(heading), math.sin(heading)
+    rot = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    origin = np.array([base_pos[0], base_pos[1], 0.0])
+    return origin, rot
+
+
+def to_world(frame: tuple[np.ndarray, np.ndarray], p: np.ndarray) -> np.ndarray:
+    """A start-frame point in the world."""
+    origin, rot = frame
+    return origin + rot @ np.asarray(p, dtype=float)
+
+
+def to_start(frame: tuple[np.ndarray, np.ndarray], p: np.ndarray) -> np.ndarray:
+    """A world point in the start frame."""
+    origin, rot = frame
+    return rot.T @ (np.asarray(p, dtype=float) - origin)
+
+
+def _side(hand: str) -> str:
+    return "l" if hand == "left" else "r"
+
+
+class Reach:
+    """Reach ``target`` (m, start frame) with a palm, seated or on all fours (module docstring).
+
+    ``hand``: ``left``, ``right`` or ``auto`` (the one whose IK answer ends nearer the target,
+    the nearer palm on a tie within ``REACH_TOL``); ``posture``: ``sitting`` or
+    ``all_fours``, the posture the robot starts in and whose joint angles the joints not used
+    for reaching keep.  After :meth:`start`: :attr:`hand`, :attr:`phase`, :attr:`reachable`
+    (the IK's answer within ``REACH_TOL`` of the target), :attr:`closest_point` (start frame),
+    :attr:`support_limbs`, :attr:`warnings`, and per tick :attr:`log` (time, phase, the
+    goals of :attr:`arm_joints`).
+    """
+
+    def __init__(
+        self,
+        target: Sequence[float],
+        hand: str = "auto",
+        posture: str = "sitting",
+        control_dt: float = 0.01,
+    ) -> None:
+        if hand not in (*HANDS, "auto"):
+            raise ValueError(f"hand: expected left, right or auto, got {hand!r}")
+        if posture not in ("sitting", "all_fours"):
+            raise ValueError(f"posture: expected sitting or all_fours, got {posture!r}")
+        self.target = self._checked(target)
+        self.requested_hand = hand
+        self.posture = posture
+        self.control_dt = float(control_dt)
+        self.hand: str | None = None
+        self.phase = "start"
+        self.reachable = True
+        self.closest_point: np.ndarray | None = None
+        self.support_limbs: list[str] = list(LIMBS)
+        self.warnings: list[str] = []
+        self.log: list[tuple[float, str, np.ndarray]] = []
+        self.mp: MotorPrimitives | None = None
+
+    @staticmethod
+    def _checked(target: Sequence[float]) -> np.ndarray:
+        t = np.asarray(target, dtype=float)
+        if t.shape != (3,) or not np.all(np.isfinite(t)):
+            raise ValueError(f"target: expected 3 finite coordinates (m), got {target!r}")
+        return t
+
+    def set_target(self, target: Sequence[float]) -> None:
+        """Move the target (m, start frame); followed from the next tick on."""
+        self.target = self._checked(target)
+
+    # ------------------------------------------------------------------ start
+    def start(self, robot: Robot, reading: Reading) -> None:
+        if reading.base_pos is None or reading.base_quat is None:
+            raise ValueError("robot: reaching needs the base pose (Reading.base_pos/base_quat)")
+        kin: Kinematics = robot.kinematics
+        self._kin = kin
+        self.frame = start_frame(reading.base_pos, reading.base_quat)
+        self._base0 = (np.array(reading.base_pos), np.array(reading.base_quat))
+        lo, hi = np.asarray(robot.joint_limits, dtype=float).T
+        self._lo, self._hi = lo, hi
+        self.hold = posture_vector(self.posture, lo, hi)
+        q = np.asarray(reading.q, dtype=float)
+        self._sag = self.hold - q  # the servos' error under the load: kept in every goal
+        n = len(JOINT_NAMES)
+        self.mp = MotorPrimitives(n=n, dt=self.control_dt, mu=MU_OFF, d=GO_RATE)
+        st = self.mp.state
+        st["x"][:] = q
+        st["y"][:] = q
+        self.mp.set(goal=self.hold)
+        self._goal = self.hold.copy()
+        self._t0 = reading.time
+        self._phase_t = reading.time
+        self._correction = np.zeros(3)
+        self._q_ik = q.copy()
+        if self.posture == "sitting":
+            ik = find(kin, InverseKinematics)
+            if ik is None:
+                raise ValueError("robot: a seated reach needs InverseKinematics")
+            self._ik = ik
+            self._frames = {h: self._palm_frame(kin, h) for h in HANDS}
+            self.support_limbs = []
+            self._start_sitting(q)
+        else:
+            stance = find(kin, StanceKinematics)
+            if stance is None:
+                raise ValueError("robot: a reach on all fours needs StanceKinematics")
+            self._stance = stance
+            self._frames = {h: stance.support_frames[f"{h}_arm"] for h in HANDS}
+            self._start_all_fours(q, reading)
+
+    @staticmethod
+    def _palm_frame(kin: Kinematics, hand: str) -> str:
+        stance = find(kin, StanceKinematics)
+        if stance is not None:
+            return stance.support_frames[f"{hand}_arm"]
+        return f"{_side(hand)}_hand"
+
+    # ------------------------------------------------------------------ sitting
+    def _sit_joints(self, hand: str, torso: bool | None = None) -> list[str]:
+        arm = [f"{_side(hand)}_{j}" for j in ARM]
+        use = self._use_torso if torso is None else torso
+        return arm + list(PARTS["torso"]) if use else arm
+
+    def _target_root(self, target_start: np.ndarray) -> np.ndarray:
+        """A start-frame point in the root frame of the start (the seated base stays put)."""
+        pos, quat = self._base0
+        R = _quat_matrix(quat)
+        return R.T @ (to_world(self.frame, target_start) - pos)
+
+    def _root_to_start(self, p_root: np.ndarray) -> np.ndarray:
+        pos, quat = self._base0
+        return to_start(self.frame, pos + _quat_matrix(quat) @ p_root)
+
+    def _solve_sit(self, hand: str, q0: np.ndarray, aim: np.ndarray,
+                   torso: bool | None = None) -> np.ndarray:  # fmt: skip
+        joints = self._sit_joints(hand, torso)
+        return np.asarray(self._ik.solve(self._frames[hand], self._target_root(aim), q0, joints))
+
+    def _sit_error(self, hand: str, sol: np.ndarray, aim: np.ndarray) -> float:
+        palm = self._root_to_start(self._kin.point(sol, self._frames[hand]))
+        return float(np.linalg.norm(palm - aim))
+
+    def _start_sitting(self, q: np.ndarray) -> None:
+        answers = {}
+        self._use_torso = False
+        torso = {}
+        for hand in HANDS if self.requested_hand == "auto" else (self.requested_hand,):
+            # the arm alone first; the torso joins only where the arm falls short
+            sol = self._solve_sit(hand, q, self.target, torso=False)
+            torso[hand] = self._sit_error(hand, sol, self.target) > TORSO_AFTER_M
+            if torso[hand]:
+                sol = self._solve_sit(hand, q, self.target, torso=True)
+            palm = self._root_to_start(self._kin.point(sol, self._frames[hand]))
+            start_palm = self._root_to_start(self._kin.point(q, self._frames[hand]))
+            answers[hand] = (sol, palm, float(np.linalg.norm(palm - self.target)),
+                             float(np.linalg.norm(start_palm - self.target)))  # fmt: skip
+        self.hand = _pick(answers)
+        self._use_torso = torso[self.hand]
+        sol, palm, err, _ = answers[self.hand]
+        self._note_reach(palm, err)
+        self._q_ik = sol
+        self._set_goal(sol, self._sit_joints(self.hand), restart=True)
+        self.phase = "reach"
+        self._phase_t = self._t0
+
+    # ------------------------------------------------------------------ all fours
+    def _all_fours_joints(self, hand: str) -> list[str]:
+        s = _side(hand)
+        other = "r" if s == "l" else "l"
+        arm = [f"{s}_{j}" for j in ARM]
+        return [*PARTS["torso"], *arm, *(f"{other}_{j}" for j in SIT_ARM),
+                *PARTS["left_leg"][:4], *PARTS["right_leg"][:4]]  # fmt: skip
+
+    def _start_all_fours(self, q: np.ndarray, reading: Reading) -> None:
+        st = self._stance
+        pos, quat = reading.base_pos, reading.base_quat
+        self._base = (np.array(pos), np.array(quat))
+        points = {limb: st.world_point(q, pos, quat, st.support_frames[limb]) for limb in LIMBS}
+        self._points = points
+        target_w = to_world(self.frame, self.target)
+        if self.requested_hand == "auto":  # the palm nearer the mark; both are on the floor
+            d = {h: float(np.linalg.norm(points[f"{h}_arm"][:2] - target_w[:2])) for h in HANDS}
+            self.hand = min(HANDS, key=lambda h: d[h])
+        else:
+            self.hand = self.requested_hand
+        limb = f"{self.hand}_arm"
+        self.support_limbs = [x for x in LIMBS if x != limb]
+        tri = np.array([points[x][:2] for x in self.support_limbs])
+        self._polygon = tri
+        self._com_xy = tri.mean(axis=0)
+        supports = {st.support_frames[x]: points[x] for x in LIMBS}
+        sol = st.solve_stance(q, pos, quat, self._all_fours_joints(self.hand), supports,
+                              com_xy=self._com_xy, iters=SOLVE_ITERS)  # fmt: skip
+        self._accept(sol)
+        self.phase = "shift"
+
+    def _stance_solve(self, aim_w: np.ndarray, iters: int, from_start: bool = False):
+        st = self._stance
+        supports = {st.support_frames[x]: self._points[x] for x in self.support_limbs}
+        q0, (pos, quat) = self._q_ik, self._base
+        return st.solve_stance(
+            q0, pos, quat, self._all_fours_joints(self.hand), supports,
+            reach=(self._frames[self.hand], aim_w), com_xy=self._com_xy,
+            com_polygon=self._polygon, com_margin=COM_MARGIN_M,
+            palm_down=self._frames[self.hand], iters=iters,
+        )  # fmt: skip
+
+    def _accept(self, sol, restart: bool = True) -> None:
+        self._q_ik = np.asarray(sol.q, dtype=float)
+        self._base = (np.asarray(sol.base_pos), np.asarray(sol.base_quat))
+        self._set_goal(self._q_ik, self._all_fours_joints(self.hand), restart=restart)
+
+    # ------------------------------------------------------------------ common
+    def _note_reach(self, palm_start: np.ndarray, err: float) -> None:
+        self.reachable = err <= REACH_TOL
+        self.closest_point = np.asarray(palm_start, dtype=float)
+
+    def _set_goal(self, q_ik: np.ndarray, joints: Sequence[str], restart: bool) -> None:
+        idx = [JOINT_NAMES.index(j) for j in joints]
+        goal = self._goal.copy()
+        goal[idx] = q_ik[idx] + self._sag[idx]
+        goal = np.clip(goal, self._lo, self._hi)
+        assert self.mp is not None
+        self.mp.set(goal=goal, restart=restart)
+        self._goal = goal
+
+    def _settled(self) -> bool:
+        assert self.mp is not None
+        st = self.mp.state
+        return float(np.max(np.abs(st["y"] - self._goal))) < SETTLED_RAD
+
+    def _palm_now(self, reading: Reading) -> np.ndarray:
+        """The palm from the readings (joint angles, base pose), start frame."""
+        stance = find(self._kin, StanceKinematics)
+        frame = self._frames[self.hand]
+        if stance is not None and reading.base_pos is not None:
+            w = stance.world_point(reading.q, reading.base_pos, reading.base_quat, frame)
+        else:
+            R = _quat_matrix(reading.base_quat)
+            w = reading.base_pos + R @ self._kin.point(reading.q, frame)
+        return to_start(self.frame, w)
+
+    def _corrected_aim(self, reading: Reading) -> np.ndarray:
+        if reading.time - self._phase_t >= CORRECTION_DELAY_S:
+            err = self.target - self._palm_now(reading)
+            c = self._correction + CORRECTION_GAIN * self.control_dt * err
+            norm = float(np.linalg.norm(c))
+            self._correction = c if norm <= CORRECTION_MAX_M else c * CORRECTION_MAX_M / norm
+        return self.target + self._correction
+
+    # ------------------------------------------------------------------ update
+    def update(self, reading: Reading) -> np.ndarray:
+        assert self.mp is not None, "start() first"
+        if self.posture == "sitting":
+            self._update_sitting(reading)
+        else:
+            self._update_all_fours(reading)
+        self.log.append((reading.time, self.phase, self._goal.copy()))
+        return self.mp.step()
+
+    def _update_sitting(self, reading: Reading) -> None:
+        aim = self._corrected_aim(reading) if self.reachable else self.target
+        sol = np.asarray(self._ik.solve(self._frames[self.hand], self._target_root(aim),
+                                        self._q_ik, self._sit_joints(self.hand)))  # fmt: skip
+        palm = self._root_to_start(self._kin.point(sol, self._frames[self.hand]))
+        self._note_reach(palm, float(np.linalg.norm(palm - aim)))
+        self._q_ik = sol
+        self._set_goal(sol, self._sit_joints(self.hand), restart=False)
+
+    def _update_all_fours(self, reading: Reading) -> None:
+        t = reading.time - self._phase_t
+        limb = f"{self.hand}_arm"
+        if self.phase == "shift":
+            total = sum(reading.touch.values())
+            light = reading.touch[limb] <= LIFT_LOAD * total
+            if (self._settled() and light) or t >= SHIFT_TIMEOUT_S:
+                if not light:
+                    share = reading.touch[limb] / total if total > 0 else float("nan")
+                    self.warnings.append(
+                        f"the {self.hand} hand still carried {share:.0%} of the load after "
+                        f"{SHIFT_TIMEOUT_S:g} s; lifted anyway"
+                    )
+                self._begin("lift", reading)
+                via = to_world(self.frame, self.target + LIFT_HEIGHT_M * _UP)
+                self._accept(self._stance_solve(via, SOLVE_ITERS))
+        elif self.phase == "lift":
+            via = self.target + LIFT_HEIGHT_M * _UP
+            near = float(np.linalg.norm(self._palm_now(reading) - via)) <= VIA_TOL_M
+            if near or self._settled():
+                self._begin("touch", reading)
+                sol = self._stance_solve(to_world(self.frame, self.target), SOLVE_ITERS)
+                self._note_reach(self._solution_palm(sol), sol.error)
+                self._accept(sol)
+        elif self.phase == "touch":
+            aim = self._corrected_aim(reading) if self.reachable else self.target
+            sol = self._stance_solve(to_world(self.frame, aim), TRACK_ITERS)
+            palm = self._solution_palm(sol)
+            self._note_reach(palm, float(np.linalg.norm(palm - aim)))
+            self._accept(sol, restart=False)
+
+    def _solution_palm(self, sol) -> np.ndarray:
+        w = self._stance.world_point(sol.q, sol.base_pos, sol.base_quat, self._frames[self.hand])
+        return to_start(self.frame, w)
+
+    def _begin(self, phase: str, reading: Reading) -> None:
+        self.phase = phase
+        self._phase_t = reading.time
+
+    @property
+    def arm_joints(self) -> tuple[str, ...]:
+        """The reaching arm's joints (shoulder pitch/roll/yaw, elbow), for plots."""
+        s = _side(self.hand or "left")
+        return tuple(f"{s}_{j}" for j in SIT_ARM)
+
+
+def _pick(answers: dict[str, tuple[np.ndarray, np.ndarray, float, float]]) -> str:
+    """The hand whose IK answer ends nearest the target; within REACH_TOL both: the nearer."""
+    ok = [h for h, a in answers.items() if a[2] <= REACH_TOL]
+    if len(ok) > 1:
+        return min(ok, key=lambda h: answers[h][3])
+    return min(answers, key=lambda h: answers[h][2])
