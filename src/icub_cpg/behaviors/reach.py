@@ -69,12 +69,17 @@ GO_RATE = 1.5
 """The discrete primitives' go-command rate ``d`` (1/s, Eq 3) while reaching: a movement
 arrives (99 %) in ~0.6 s, against ~1.3 s at the seed's ``d = 0.5`` (measured on one
 primitive, 10 ms steps), so that shifting, lifting and touching fit in 3 s."""
+GO_RATE_ALL_FOURS = 1.0
+"""The go-command rate on all fours (1/s): a movement arrives in ~0.8 s; the whole body
+rocked onto the hands and off again at ``GO_RATE`` (tuning seed 0)."""
 SETTLED_RAD = 0.01
 """A phase's movement has arrived when every primitive is this close to its goal (rad)."""
 LIFT_LOAD = 0.05
 """Largest share of the measured total pad load on the reaching hand at which it may lift."""
 SHIFT_TIMEOUT_S = 1.5
 """Longest wait for the weight to leave the reaching hand (s); then it lifts anyway."""
+UNLOAD_M = 0.015
+"""While the weight shifts, the reaching palm is raised this much (m): it carries no load."""
 LIFT_HEIGHT_M = 0.06
 """How far above a floor mark the palm goes first (m): it does not drag on the floor."""
 VIA_TOL_M = 0.03
@@ -92,7 +97,9 @@ TRACK_ITERS = 5
 SOLVE_ITERS = 100
 """IK iterations of a phase's first solve."""
 
-TORSO_AFTER_M = 0.005
+LINE_BISECTIONS = 8
+"""Halvings of the shoulder -> target segment when the target is out of reach (1/256 of it)."""
+TORSO_AFTER_M = 0.02
 """A seated reach moves the torso only when the arm alone ends farther than this (m) from
 the target: the torso's lean tips the seated body (the pelvis rolled back 20 deg and 6 cm
 when the IK used it freely, tuning seed 0)."""
@@ -155,7 +162,7 @@ class Reach:
     for reaching keep.  After :meth:`start`: :attr:`hand`, :attr:`phase`, :attr:`reachable`
     (the IK's answer within ``REACH_TOL`` of the target), :attr:`closest_point` (start frame),
     :attr:`support_limbs`, :attr:`warnings`, and per tick :attr:`log` (time, phase, the
-    goals of :attr:`arm_joints`).
+    goals of every joint, the primitives' outputs).
     """
 
     def __init__(
@@ -205,9 +212,13 @@ class Reach:
         self._lo, self._hi = lo, hi
         self.hold = posture_vector(self.posture, lo, hi)
         q = np.asarray(reading.q, dtype=float)
-        self._sag = self.hold - q  # the servos' error under the load: kept in every goal
+        # the servos' error under the load at the start (the posture held minus where the joints
+        # are): kept in every goal, so that an IK answer computed from the measured angles is
+        # commanded where the servos put the joints there
+        self._sag = self.hold - q
         n = len(JOINT_NAMES)
-        self.mp = MotorPrimitives(n=n, dt=self.control_dt, mu=MU_OFF, d=GO_RATE)
+        rate = GO_RATE if self.posture == "sitting" else GO_RATE_ALL_FOURS
+        self.mp = MotorPrimitives(n=n, dt=self.control_dt, mu=MU_OFF, d=rate)
         st = self.mp.state
         st["x"][:] = q
         st["y"][:] = q
@@ -216,6 +227,8 @@ class Reach:
         self._t0 = reading.time
         self._phase_t = reading.time
         self._correction = np.zeros(3)
+        self._last_aim: np.ndarray | None = None
+        self._fixed_aim: np.ndarray | None = None
         self._q_ik = q.copy()
         if self.posture == "sitting":
             ik = find(kin, InverseKinematics)
@@ -261,6 +274,24 @@ class Reach:
         joints = self._sit_joints(hand, torso)
         return np.asarray(self._ik.solve(self._frames[hand], self._target_root(aim), q0, joints))
 
+    def _closest_on_line(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The IK answer for the farthest point of the segment shoulder -> target that the
+        arm reaches (within ``REACH_TOL / 4``), by ``LINE_BISECTIONS`` halvings."""
+        hand = self.hand or "left"
+        shoulder = self._root_to_start(self._kin.point(q, f"{_side(hand)}_shoulder_1"))
+        lo, hi = 0.0, 1.0
+        best = (q.copy(), self._root_to_start(self._kin.point(q, self._frames[hand])))
+        for _ in range(LINE_BISECTIONS):
+            mid = 0.5 * (lo + hi)
+            aim = shoulder + mid * (self.target - shoulder)
+            sol = self._solve_sit(hand, q, aim, torso=False)
+            if self._sit_error(hand, sol, aim) <= REACH_TOL / 4:
+                lo = mid
+                best = (sol, self._root_to_start(self._kin.point(sol, self._frames[hand])))
+            else:
+                hi = mid
+        return best
+
     def _sit_error(self, hand: str, sol: np.ndarray, aim: np.ndarray) -> float:
         palm = self._root_to_start(self._kin.point(sol, self._frames[hand]))
         return float(np.linalg.norm(palm - aim))
@@ -271,10 +302,14 @@ class Reach:
         torso = {}
         for hand in HANDS if self.requested_hand == "auto" else (self.requested_hand,):
             # the arm alone first; the torso joins only where the arm falls short
+            # (and only if that makes the target reachable: a torso leaning out at a target
+            # out of reach tipped the seated body, tuning seed 0)
             sol = self._solve_sit(hand, q, self.target, torso=False)
-            torso[hand] = self._sit_error(hand, sol, self.target) > TORSO_AFTER_M
-            if torso[hand]:
-                sol = self._solve_sit(hand, q, self.target, torso=True)
+            torso[hand] = False
+            if self._sit_error(hand, sol, self.target) > TORSO_AFTER_M:
+                leaning = self._solve_sit(hand, q, self.target, torso=True)
+                if self._sit_error(hand, leaning, self.target) <= REACH_TOL:
+                    sol, torso[hand] = leaning, True
             palm = self._root_to_start(self._kin.point(sol, self._frames[hand]))
             start_palm = self._root_to_start(self._kin.point(q, self._frames[hand]))
             answers[hand] = (sol, palm, float(np.linalg.norm(palm - self.target)),
@@ -283,6 +318,10 @@ class Reach:
         self._use_torso = torso[self.hand]
         sol, palm, err, _ = answers[self.hand]
         self._note_reach(palm, err)
+        if not self.reachable:  # aim at the farthest reachable point on the way to the target
+            sol, palm = self._closest_on_line(q)
+            self.closest_point = palm
+            self._fixed_aim = palm
         self._q_ik = sol
         self._set_goal(sol, self._sit_joints(self.hand), restart=True)
         self.phase = "reach"
@@ -313,13 +352,14 @@ class Reach:
         tri = np.array([points[x][:2] for x in self.support_limbs])
         self._polygon = tri
         self._com_xy = tri.mean(axis=0)
-        supports = {st.support_frames[x]: points[x] for x in LIMBS}
-        sol = st.solve_stance(q, pos, quat, self._all_fours_joints(self.hand), supports,
-                              com_xy=self._com_xy, iters=SOLVE_ITERS)  # fmt: skip
+        # the hand eases UNLOAD_M off the floor while the body moves over the other three:
+        # with four stiff supports the load does not follow the centre of mass alone
+        eased = points[limb] + UNLOAD_M * _UP
+        sol = self._stance_solve(eased, SOLVE_ITERS, palm_down=False)
         self._accept(sol)
         self.phase = "shift"
 
-    def _stance_solve(self, aim_w: np.ndarray, iters: int, from_start: bool = False):
+    def _stance_solve(self, aim_w: np.ndarray, iters: int, palm_down: bool = True):
         st = self._stance
         supports = {st.support_frames[x]: self._points[x] for x in self.support_limbs}
         q0, (pos, quat) = self._q_ik, self._base
@@ -327,7 +367,7 @@ class Reach:
             q0, pos, quat, self._all_fours_joints(self.hand), supports,
             reach=(self._frames[self.hand], aim_w), com_xy=self._com_xy,
             com_polygon=self._polygon, com_margin=COM_MARGIN_M,
-            palm_down=self._frames[self.hand], iters=iters,
+            palm_down=self._frames[self.hand] if palm_down else None, iters=iters,
         )  # fmt: skip
 
     def _accept(self, sol, restart: bool = True) -> None:
@@ -366,12 +406,13 @@ class Reach:
         return to_start(self.frame, w)
 
     def _corrected_aim(self, reading: Reading) -> np.ndarray:
+        goal = self.target if self._fixed_aim is None else self._fixed_aim
         if reading.time - self._phase_t >= CORRECTION_DELAY_S:
-            err = self.target - self._palm_now(reading)
+            err = goal - self._palm_now(reading)
             c = self._correction + CORRECTION_GAIN * self.control_dt * err
             norm = float(np.linalg.norm(c))
             self._correction = c if norm <= CORRECTION_MAX_M else c * CORRECTION_MAX_M / norm
-        return self.target + self._correction
+        return goal + self._correction
 
     # ------------------------------------------------------------------ update
     def update(self, reading: Reading) -> np.ndarray:
@@ -380,15 +421,20 @@ class Reach:
             self._update_sitting(reading)
         else:
             self._update_all_fours(reading)
-        self.log.append((reading.time, self.phase, self._goal.copy()))
-        return self.mp.step()
+        out = self.mp.step()
+        self.log.append((reading.time, self.phase, self._goal.copy(), out.copy()))
+        return out
 
     def _update_sitting(self, reading: Reading) -> None:
-        aim = self._corrected_aim(reading) if self.reachable else self.target
+        aim = self._corrected_aim(reading)  # out of reach: to the closest point
+        if self._last_aim is not None and np.allclose(aim, self._last_aim, rtol=0, atol=1e-6):
+            return  # the same aim: the same answer (an unreachable one would drift)
+        self._last_aim = aim.copy()
         sol = np.asarray(self._ik.solve(self._frames[self.hand], self._target_root(aim),
                                         self._q_ik, self._sit_joints(self.hand)))  # fmt: skip
-        palm = self._root_to_start(self._kin.point(sol, self._frames[self.hand]))
-        self._note_reach(palm, float(np.linalg.norm(palm - aim)))
+        if self._fixed_aim is None:
+            palm = self._root_to_start(self._kin.point(sol, self._frames[self.hand]))
+            self._note_reach(palm, float(np.linalg.norm(palm - aim)))
         self._q_ik = sol
         self._set_goal(sol, self._sit_joints(self.hand), restart=False)
 

@@ -20,6 +20,7 @@ from icub_cpg.behaviors.episode import Episode, run_episode
 from icub_cpg.behaviors.reach import REACH_TOL, Reach, to_start, to_world
 from icub_cpg.robot.protocol import Reading, Robot
 from icub_cpg.robot.safety import SafeRobot
+from icub_cpg.runs.crawl import CRAWL_FALL
 from icub_cpg.runs.video import start_video
 from icub_cpg.sim.robot import SimRobot
 from icub_cpg.sim.worlds import Flat
@@ -34,7 +35,8 @@ TRACKING_WINDOW_S = 2.0
 
 @dataclass(frozen=True)
 class StayedUp:
-    """The robot fell out of its posture: ``SimRobot.stayed_up`` (the root link in the
+    """The seated robot fell out of its posture (all fours uses the crawl's
+    ``runs.crawl.CRAWL_FALL``): ``SimRobot.stayed_up`` (the root link in the
     posture's height band, no torso or head on the floor; seated: also within 45 deg of
     upright) no longer holds."""
 
@@ -61,7 +63,8 @@ class ReachRun:
     """One reach: the summary (JSON keys of ``icub-cpg reach``) and per-tick records: time
     ``t`` (s), the palm ``palm`` and the target ``target`` (start frame, m), the joint
     targets of ``joints`` after the safety layer (``command``, rad), their goals (``goal``),
-    their measured angles (``q``)."""
+    the primitives' outputs before the safety layer (``output``), the measured angles
+    (``q``)."""
 
     summary: dict[str, object]
     t: np.ndarray = field(default_factory=lambda: np.zeros(0))
@@ -70,6 +73,7 @@ class ReachRun:
     joints: tuple[str, ...] = ()
     command: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
     goal: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
+    output: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
     q: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
     episode: Episode | None = None
 
@@ -113,7 +117,8 @@ def reach_once(
         palms.append(to_start(frame, robot.palm_position(reach.hand or "left")))
 
     safe = SafeRobot(robot)
-    ep = run_episode(safe, reach, duration, [StayedUp(posture)], on_tick=tick, progress=progress)
+    fall = StayedUp(posture) if posture == "sitting" else CRAWL_FALL
+    ep = run_episode(safe, reach, duration, [fall], on_tick=tick, progress=progress)
     written = robot.close()
     if video is not None and written is not None:
         print(f"wrote {written}", file=sys.stderr)
@@ -128,12 +133,14 @@ def _records(ep: Episode, reach: Reach, palm: np.ndarray, target: np.ndarray) ->
     a = ep.arrays()
     joints = reach.arm_joints
     idx = [JOINT_NAMES.index(j) for j in joints]
-    goals = np.array([g for _, _, g in reach.log])
+    goals = np.array([g for _, _, g, _ in reach.log])
+    outputs = np.array([x for _, _, _, x in reach.log])
     n = len(a["t"])
     return ReachRun(
         summary={}, t=a["t"] - (a["t"][0] - 0.01 if n else 0.0), palm=palm, target=target,
         joints=joints, command=a["target"][:, idx] if n else np.zeros((0, len(idx))),
         goal=goals[:n, idx] if n else np.zeros((0, len(idx))),
+        output=outputs[:n, idx] if n else np.zeros((0, len(idx))),
         q=a["q"][:, idx] if n else np.zeros((0, len(idx))), episode=ep,
     )  # fmt: skip
 
