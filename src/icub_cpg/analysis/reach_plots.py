@@ -16,7 +16,7 @@ if TYPE_CHECKING:
 
 
 def reach_figure(run: ReachRun) -> Figure:
-    """Top: each arm joint's goal (dotted), command (plain) and measured angle (dashed), deg;
+    """Top: each arm joint's goal (dotted), primitive output (plain), measured angle (dashed), deg;
     bottom: the simulated palm's distance to the target (cm) and the reach tolerance."""
     import matplotlib
 
@@ -26,7 +26,7 @@ def reach_figure(run: ReachRun) -> Figure:
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
     for k, joint in enumerate(run.joints):
         color = f"C{k}"
-        top.plot(run.t, np.degrees(run.command[:, k]), color=color, label=joint)
+        top.plot(run.t, np.degrees(run.output[:, k]), color=color, label=joint)
         top.plot(run.t, np.degrees(run.goal[:, k]), color=color, ls=":")
         top.plot(run.t, np.degrees(run.q[:, k]), color=color, ls="--", lw=0.8)
     top.set_ylabel("angle (deg)")
