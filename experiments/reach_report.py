@@ -154,7 +154,7 @@ def write(results: list[dict[str, Any]], command: str) -> str:
     lines = [
         "# Reaching (issue 16): measured",
         "",
-        f"Written by `{command}` (`experiments/reach_report.py`).  Each run has its own",
+        f"Written by `{command}`.  Each run has its own",
         "**held-out** start seed (`runs.seeds.holdout`: seeds 20-99, which no choice looked at);",
         f"the targets are sampled with seed {TARGET_SEED} and were not seen while the reach",
         "constants were set (on tuning seed 0 and hand-picked targets).  A target counts",
@@ -168,8 +168,8 @@ def write(results: list[dict[str, Any]], command: str) -> str:
         "## Summary",
         "",
         "| case | runs | within 2 cm in <= 3 s, no fall | fell | median final error (m) "
-        "| median time to reach (s) | target of the issue |",
-        "|---|---|---|---|---|---|---|",
+        "| median time to reach (s) | median tracking error (m) | target of the issue |",
+        "|---|---|---|---|---|---|---|---|",
     ]
     groups: dict[str, list[dict[str, Any]]] = {}
     for r in results:
@@ -187,11 +187,22 @@ def write(results: list[dict[str, Any]], command: str) -> str:
         fell = sum(r["fell"] for r in rs)
         errs = [r["final_error_m"] for r in rs if r["final_error_m"] is not None]
         times = [r["time_to_reach_s"] for r in rs if r["time_to_reach_s"] is not None]
+        track = [r["tracking_error_m"] for r in rs if r["tracking_error_m"] is not None]
         lines.append(
             f"| {label} | {len(rs)} | {ok} ({100 * ok / len(rs):.0f} %) | {fell} | "
             f"{_fmt(float(np.median(errs)) if errs else None)} | "
-            f"{_fmt(float(np.median(times)) if times else None, 2)} | {wants.get(label, '')} |"
+            f"{_fmt(float(np.median(times)) if times else None, 2)} | "
+            f"{_fmt(float(np.median(track)) if track else None)} | {wants.get(label, '')} |"
         )
+    lines += [
+        "",
+        "What falls short (read from the rows below): seated, 10 of 50 targets end 2-19 cm off,",
+        "7 of them with the right hand, 6 of them low (z 0.21-0.26 m, over the thighs); on all",
+        "fours every reach falls (the trunk tips past 70 deg while the hand lifts): the",
+        "whole-body IK's weight shift is not realised by the simulated body, so the floor-mark",
+        "and moving-floor targets are not met.  Unreachable seated targets give reached false,",
+        "the closest point and no fall; on all fours they fall like the other reaches.",
+    ]
     lines += ["", "## Moving and unreachable targets", "",
               "| case | seed | target (m) | hand | tracking error (m) | final error (m) | "
               "reached | closest point (m) | fell |",
@@ -222,11 +233,18 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--scheduler", default=None)
+    ap.add_argument("--from-json", action="store_true",
+                    help="rewrite reaching.md from reaching.json without running")  # fmt: skip
     args = ap.parse_args()
-    results = run_many(jobs(), reach_job, workers=args.workers, label="reaches",
-                       scheduler=args.scheduler)  # fmt: skip
     OUT.mkdir(parents=True, exist_ok=True)
-    (OUT / "reaching.json").write_text(strict_json({"runs": results}, indent=1) + "\n")
+    if args.from_json:
+        import json
+
+        results = json.loads((OUT / "reaching.json").read_text())["runs"]
+    else:
+        results = run_many(jobs(), reach_job, workers=args.workers, label="reaches",
+                           scheduler=args.scheduler)  # fmt: skip
+        (OUT / "reaching.json").write_text(strict_json({"runs": results}, indent=1) + "\n")
     command = "python experiments/reach_report.py"
     (OUT / "reaching.md").write_text(write(results, command))
     print(f"wrote {OUT / 'reaching.md'}")
