@@ -67,8 +67,8 @@ def test_unreachable_target_gives_the_closest_point_without_a_fall() -> None:
 
 
 @pytest.mark.xfail(strict=True, reason="on all fours the robot tips over while the hand lifts "
-                   "(docs/results/reaching.md): the whole-body IK's weight shift is not "
-                   "realised by the simulated body")  # fmt: skip
+                   "(docs/reaching.md, Limits): the whole-body IK's lean towards the mark is "
+                   "not realised by the simulated body")  # fmt: skip
 def test_all_fours_floor_mark_reach() -> None:
     from icub_cpg.sim.robot import SimRobot
 
