@@ -197,11 +197,12 @@ def write(results: list[dict[str, Any]], command: str) -> str:
     lines += [
         "",
         "What falls short (read from the rows below): seated, 10 of 50 targets end 2-19 cm off,",
-        "7 of them with the right hand, 6 of them low (z 0.21-0.26 m, over the thighs); on all",
-        "fours every reach falls (the trunk tips past 70 deg while the hand lifts): the",
-        "whole-body IK's weight shift is not realised by the simulated body, so the floor-mark",
-        "and moving-floor targets are not met.  Unreachable seated targets give reached false,",
-        "the closest point and no fall; on all fours they fall like the other reaches.",
+        "7 of them with the right hand, 6 of them low (z 0.21-0.26 m, over the thighs).  On all",
+        "fours the reaching arm moves alone, the body held: no floor mark 0.1-0.3 m ahead of the",
+        "palm is within the arm's reach (it touches the floor no farther ahead than where the",
+        "palm rests, docs/results/all-fours-lean.md), so every floor mark, moving or not, ends",
+        "reached false with the closest point the arm reaches, and no run falls.  Unreachable",
+        "targets give reached false, the closest point and no fall in both postures.",
     ]
     lines += ["", "## Moving and unreachable targets", "",
               "| case | seed | target (m) | hand | tracking error (m) | final error (m) | "

@@ -66,22 +66,41 @@ def test_unreachable_target_gives_the_closest_point_without_a_fall() -> None:
     assert np.linalg.norm(run.palm[-1] - closest) < 0.05  # the palm went there
 
 
-@pytest.mark.xfail(strict=True, reason="on all fours the robot tips over while the hand lifts "
-                   "(docs/reaching.md, Limits): the whole-body IK's lean towards the mark is "
-                   "not realised by the simulated body")  # fmt: skip
-def test_all_fours_floor_mark_reach() -> None:
+def _all_fours_palm(hand: str = "left") -> np.ndarray:
     from icub_cpg.sim.robot import SimRobot
 
     robot = SimRobot(posture="all_fours", seed=SEED)
     r = robot.read()
-    frame = start_frame(r.base_pos, r.base_quat)
-    palm = to_start(frame, robot.palm_position("left"))
+    return to_start(start_frame(r.base_pos, r.base_quat), robot.palm_position(hand))
+
+
+@pytest.mark.xfail(strict=True, reason="on all fours a mark 0.15 m ahead of the palm is out of "
+                   "the arm's reach with the body held, and no measured lean of the body brought "
+                   "it within reach without the body rolling onto the lifted hand "
+                   "(docs/reaching.md, Limits)")  # fmt: skip
+def test_all_fours_floor_mark_reach() -> None:
+    palm = _all_fours_palm()
     target = [palm[0] + 0.15, palm[1], 0.0]
     run = reach_once(target, hand="left", posture="all_fours", duration=3.0, seed=SEED)
     s = run.summary
     assert s["fell"] is False
     assert s["support_limbs"] == ["right_arm", "left_leg", "right_leg"]
     assert s["reached"] is True and s["time_to_reach_s"] <= 3.0
+
+
+def test_all_fours_mark_out_of_reach_gives_the_closest_point_without_a_fall() -> None:
+    palm = _all_fours_palm()
+    target = np.array([palm[0] + 0.12, palm[1], 0.0])
+    run = reach_once(target, hand="left", posture="all_fours", duration=3.0, seed=SEED)
+    s = run.summary
+    assert s["fell"] is False
+    assert s["reached"] is False
+    assert s["support_limbs"] == ["right_arm", "left_leg", "right_leg"]
+    closest = np.array(s["closest_point"])
+    # nearer the mark than the resting palm, and the simulated palm ended nearer the mark too
+    # (not on the closest point itself: 3.6 cm from it on this seed, docs/reaching.md)
+    assert np.linalg.norm(closest - target) < np.linalg.norm(palm - target) - 0.02
+    assert np.linalg.norm(run.palm[-1] - target) < np.linalg.norm(palm - target) - 0.02
 
 
 def test_start_frame_round_trip_and_heading() -> None:

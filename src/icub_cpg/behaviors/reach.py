@@ -13,17 +13,17 @@ is the point of the hand that must touch the target: the robot's ``support_frame
 arms (in simulation the centre of the hand pad's outer face, ``sim.pads.PALM_SITE``).
 
 Sitting: one arm's seven joints move, and the three torso joints where the arm alone falls
-short
-(:class:`~icub_cpg.robot.protocol.InverseKinematics`, the base held).  On all fours
-(:class:`~icub_cpg.robot.protocol.StanceKinematics`, the whole body on its supports):
+short (:class:`~icub_cpg.robot.protocol.InverseKinematics`, the base held).  On all fours the
+reaching arm alone moves too, the body held on its four-limb posture (a lean of the body
+towards the mark was not followed by the simulated body and fell: ``docs/reaching.md``,
+Limits):
 
-1. ``shift``: the four limbs held where they are, the centre of mass moved over the centroid
-   of the other three limbs' ground points; the hand may lift once its pad carries at most
-   ``LIFT_LOAD`` of the measured total pad load (``Reading.touch``) and the primitives have
-   arrived (``SETTLED_RAD``), or after ``SHIFT_TIMEOUT_S`` (then ``warnings`` says so);
-2. ``lift``: three limbs held, the centre of mass kept ``COM_MARGIN_M`` inside their
-   triangle, the palm sent ``LIFT_HEIGHT_M`` above the mark, turned to face the floor;
-3. ``touch``: the same with the palm on the mark.
+1. ``lift``: the palm raised ``RAISE_M`` straight up (this alone unloads the hand, measured);
+   the next phase starts once its pad carries at most ``LIFT_LOAD`` of the measured total pad
+   load (``Reading.touch``) and the primitives have arrived (``SETTLED_RAD``), or after
+   ``SHIFT_TIMEOUT_S`` (then ``warnings`` says so);
+2. ``touch``: the palm sent to the mark; a mark out of the arm's reach gives the farthest point
+   of the segment from the lifted palm to the mark that the arm reaches.
 
 In the last phase (``reach`` when sitting, ``touch`` on all fours) the target is followed:
 :meth:`Reach.set_target` moves it, and every tick the IK is re-solved from its previous
@@ -77,19 +77,19 @@ SETTLED_RAD = 0.01
 LIFT_LOAD = 0.05
 """Largest share of the measured total pad load on the reaching hand at which it may lift."""
 SHIFT_TIMEOUT_S = 1.5
-"""Longest wait for the weight to leave the reaching hand (s); then it lifts anyway."""
-UNLOAD_M = 0.015
-"""While the weight shifts, the reaching palm is raised this much (m): it carries no load."""
-LIFT_HEIGHT_M = 0.06
-"""How far above a floor mark the palm goes first (m): it does not drag on the floor."""
-VIA_TOL_M = 0.03
-"""The palm is over the mark when it is this close to the point above it (m)."""
-COM_MARGIN_M = 0.03
-"""How far inside the three supports' triangle the centre of mass is kept (m)."""
+"""Longest wait for the weight to leave the lifted hand (s); then it moves on anyway."""
+RAISE_M = 0.05
+"""On all fours the palm first goes this far straight up (m): by the arm alone it takes the
+hand's load to 0 % without a fall (``experiments/all_fours_loads.py --raise``, seed 0)."""
 CORRECTION_GAIN = 2.0
 """Integral gain of the measured palm error into the IK's aim point (1/s)."""
 CORRECTION_MAX_M = 0.05
 """Largest correction of the aim point (m)."""
+FLOOR_PRESS_M = 0.01
+"""On all fours the corrected aim point stays at most this far below the floor (m): the
+floor stops the palm, and a correction integrated further down only drove the arm's IK
+answer far from the mark (the palm swept 0.2 m over the floor, tuning seed 0, a mark under
+the palm)."""
 CORRECTION_DELAY_S = 0.8
 """The correction starts this long after the last phase began (s): the transient is over."""
 TRACK_ITERS = 5
@@ -328,19 +328,15 @@ class Reach:
         self._phase_t = self._t0
 
     # ------------------------------------------------------------------ all fours
-    def _all_fours_joints(self, hand: str) -> list[str]:
-        s = _side(hand)
-        other = "r" if s == "l" else "l"
-        arm = [f"{s}_{j}" for j in ARM]
-        return [*PARTS["torso"], *arm, *(f"{other}_{j}" for j in SIT_ARM),
-                *PARTS["left_leg"][:4], *PARTS["right_leg"][:4]]  # fmt: skip
-
     def _start_all_fours(self, q: np.ndarray, reading: Reading) -> None:
+        ik = find(self._kin, InverseKinematics)
+        if ik is None:
+            raise ValueError("robot: a reach on all fours needs InverseKinematics")
+        self._ik = ik
+        self._use_torso = False  # the arm alone: the body stays on its four-limb posture
         st = self._stance
         pos, quat = reading.base_pos, reading.base_quat
-        self._base = (np.array(pos), np.array(quat))
         points = {limb: st.world_point(q, pos, quat, st.support_frames[limb]) for limb in LIMBS}
-        self._points = points
         target_w = to_world(self.frame, self.target)
         if self.requested_hand == "auto":  # the palm nearer the mark; both are on the floor
             d = {h: float(np.linalg.norm(points[f"{h}_arm"][:2] - target_w[:2])) for h in HANDS}
@@ -349,31 +345,49 @@ class Reach:
             self.hand = self.requested_hand
         limb = f"{self.hand}_arm"
         self.support_limbs = [x for x in LIMBS if x != limb]
-        tri = np.array([points[x][:2] for x in self.support_limbs])
-        self._polygon = tri
-        self._com_xy = tri.mean(axis=0)
-        # the hand eases UNLOAD_M off the floor while the body moves over the other three:
-        # with four stiff supports the load does not follow the centre of mass alone
-        eased = points[limb] + UNLOAD_M * _UP
-        sol = self._stance_solve(eased, SOLVE_ITERS, palm_down=False)
-        self._accept(sol)
-        self.phase = "shift"
+        # lift: the palm straight up by the arm alone (it unloads the hand, no weight shift:
+        # docs/reaching.md, Limits)
+        self._lifted = to_start(self.frame, points[limb]) + RAISE_M * _UP
+        sol = self._solve_sit(self.hand, q, self._lifted, torso=False)
+        self._q_ik = sol
+        self._set_goal(sol, self._sit_joints(self.hand), restart=True)
+        self.phase = "lift"
 
-    def _stance_solve(self, aim_w: np.ndarray, iters: int, palm_down: bool = True):
-        st = self._stance
-        supports = {st.support_frames[x]: self._points[x] for x in self.support_limbs}
-        q0, (pos, quat) = self._q_ik, self._base
-        return st.solve_stance(
-            q0, pos, quat, self._all_fours_joints(self.hand), supports,
-            reach=(self._frames[self.hand], aim_w), com_xy=self._com_xy,
-            com_polygon=self._polygon, com_margin=COM_MARGIN_M,
-            palm_down=self._frames[self.hand] if palm_down else None, iters=iters,
-        )  # fmt: skip
+    def _plan_touch(self) -> None:
+        """The arm's answer for the mark from the lifted palm (body held); out of the arm's
+        reach, the farthest point of the segment lifted palm -> mark that it reaches."""
+        hand = self.hand or "left"
+        q = self._q_ik
+        sol = self._solve_sit(hand, q, self.target, torso=False)
+        err = self._sit_error(hand, sol, self.target)
+        self._note_reach(self._root_to_start(self._kin.point(sol, self._frames[hand])), err)
+        if not self.reachable:
+            sol, palm = self._closest_on_segment(q, self._lifted)
+            self._note_reach(palm, float(np.linalg.norm(palm - self.target)))
+            if not self.reachable:
+                self._fixed_aim = palm
+        self._q_ik = sol
+        self._set_goal(sol, self._sit_joints(hand), restart=True)
 
-    def _accept(self, sol, restart: bool = True) -> None:
-        self._q_ik = np.asarray(sol.q, dtype=float)
-        self._base = (np.asarray(sol.base_pos), np.asarray(sol.base_quat))
-        self._set_goal(self._q_ik, self._all_fours_joints(self.hand), restart=restart)
+    def _closest_on_segment(
+        self, q: np.ndarray, start: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """The IK answer (arm alone) for the farthest point of ``start`` -> target reached
+        within ``REACH_TOL / 4``, by ``LINE_BISECTIONS`` halvings, each solve warm-started
+        from the last one that reached (the point IK is local)."""
+        hand = self.hand or "left"
+        lo, hi = 0.0, 1.0
+        best = (q.copy(), self._root_to_start(self._kin.point(q, self._frames[hand])))
+        for _ in range(LINE_BISECTIONS):
+            mid = 0.5 * (lo + hi)
+            aim = start + mid * (self.target - start)
+            sol = self._solve_sit(hand, best[0], aim, torso=False)
+            if self._sit_error(hand, sol, aim) <= REACH_TOL / 4:
+                lo = mid
+                best = (sol, self._root_to_start(self._kin.point(sol, self._frames[hand])))
+            else:
+                hi = mid
+        return best
 
     # ------------------------------------------------------------------ common
     def _note_reach(self, palm_start: np.ndarray, err: float) -> None:
@@ -411,7 +425,10 @@ class Reach:
             err = goal - self._palm_now(reading)
             c = self._correction + CORRECTION_GAIN * self.control_dt * err
             norm = float(np.linalg.norm(c))
-            self._correction = c if norm <= CORRECTION_MAX_M else c * CORRECTION_MAX_M / norm
+            c = c if norm <= CORRECTION_MAX_M else c * CORRECTION_MAX_M / norm
+            if self.posture == "all_fours":  # the floor stops the hand: no wind-up below it
+                c[2] = max(c[2], -FLOOR_PRESS_M - goal[2])
+            self._correction = c
         return goal + self._correction
 
     # ------------------------------------------------------------------ update
@@ -441,7 +458,7 @@ class Reach:
     def _update_all_fours(self, reading: Reading) -> None:
         t = reading.time - self._phase_t
         limb = f"{self.hand}_arm"
-        if self.phase == "shift":
+        if self.phase == "lift":
             total = sum(reading.touch.values())
             light = reading.touch[limb] <= LIFT_LOAD * total
             if (self._settled() and light) or t >= SHIFT_TIMEOUT_S:
@@ -449,29 +466,12 @@ class Reach:
                     share = reading.touch[limb] / total if total > 0 else float("nan")
                     self.warnings.append(
                         f"the {self.hand} hand still carried {share:.0%} of the load after "
-                        f"{SHIFT_TIMEOUT_S:g} s; lifted anyway"
+                        f"{SHIFT_TIMEOUT_S:g} s; moved on anyway"
                     )
-                self._begin("lift", reading)
-                via = to_world(self.frame, self.target + LIFT_HEIGHT_M * _UP)
-                self._accept(self._stance_solve(via, SOLVE_ITERS))
-        elif self.phase == "lift":
-            via = self.target + LIFT_HEIGHT_M * _UP
-            near = float(np.linalg.norm(self._palm_now(reading) - via)) <= VIA_TOL_M
-            if near or self._settled():
                 self._begin("touch", reading)
-                sol = self._stance_solve(to_world(self.frame, self.target), SOLVE_ITERS)
-                self._note_reach(self._solution_palm(sol), sol.error)
-                self._accept(sol)
+                self._plan_touch()
         elif self.phase == "touch":
-            aim = self._corrected_aim(reading) if self.reachable else self.target
-            sol = self._stance_solve(to_world(self.frame, aim), TRACK_ITERS)
-            palm = self._solution_palm(sol)
-            self._note_reach(palm, float(np.linalg.norm(palm - aim)))
-            self._accept(sol, restart=False)
-
-    def _solution_palm(self, sol) -> np.ndarray:
-        w = self._stance.world_point(sol.q, sol.base_pos, sol.base_quat, self._frames[self.hand])
-        return to_start(self.frame, w)
+            self._update_sitting(reading)  # the arm alone, aim corrected by the measured palm
 
     def _begin(self, phase: str, reading: Reading) -> None:
         self.phase = phase
