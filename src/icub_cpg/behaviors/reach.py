@@ -279,12 +279,21 @@ class Reach:
         arm reaches (within ``REACH_TOL / 4``), by ``LINE_BISECTIONS`` halvings."""
         hand = self.hand or "left"
         shoulder = self._root_to_start(self._kin.point(q, f"{_side(hand)}_shoulder_1"))
+        return self._bisect(q, shoulder, warm=False)
+
+    def _bisect(
+        self, q: np.ndarray, start: np.ndarray, warm: bool
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """The IK answer (arm alone) and its palm for the farthest point of ``start`` -> target
+        reached within ``REACH_TOL / 4``, by ``LINE_BISECTIONS`` halvings; ``warm``: each solve
+        starts from the last one that reached (else from ``q``)."""
+        hand = self.hand or "left"
         lo, hi = 0.0, 1.0
         best = (q.copy(), self._root_to_start(self._kin.point(q, self._frames[hand])))
         for _ in range(LINE_BISECTIONS):
             mid = 0.5 * (lo + hi)
-            aim = shoulder + mid * (self.target - shoulder)
-            sol = self._solve_sit(hand, q, aim, torso=False)
+            aim = start + mid * (self.target - start)
+            sol = self._solve_sit(hand, best[0] if warm else q, aim, torso=False)
             if self._sit_error(hand, sol, aim) <= REACH_TOL / 4:
                 lo = mid
                 best = (sol, self._root_to_start(self._kin.point(sol, self._frames[hand])))
@@ -375,19 +384,7 @@ class Reach:
         """The IK answer (arm alone) for the farthest point of ``start`` -> target reached
         within ``REACH_TOL / 4``, by ``LINE_BISECTIONS`` halvings, each solve warm-started
         from the last one that reached (the point IK is local)."""
-        hand = self.hand or "left"
-        lo, hi = 0.0, 1.0
-        best = (q.copy(), self._root_to_start(self._kin.point(q, self._frames[hand])))
-        for _ in range(LINE_BISECTIONS):
-            mid = 0.5 * (lo + hi)
-            aim = start + mid * (self.target - start)
-            sol = self._solve_sit(hand, best[0], aim, torso=False)
-            if self._sit_error(hand, sol, aim) <= REACH_TOL / 4:
-                lo = mid
-                best = (sol, self._root_to_start(self._kin.point(sol, self._frames[hand])))
-            else:
-                hi = mid
-        return best
+        return self._bisect(q, start, warm=True)
 
     # ------------------------------------------------------------------ common
     def _note_reach(self, palm_start: np.ndarray, err: float) -> None:

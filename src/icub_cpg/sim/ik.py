@@ -55,6 +55,25 @@ __all__ = [
 ]
 
 
+def _joint_dofs(model: mujoco.MjModel, joints: Sequence[str]) -> list[int]:
+    """The dof addresses of ``joints`` (names); an unknown name raises ValueError naming it."""
+    dofs = []
+    for name in joints:
+        jid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, name)
+        if jid < 0:
+            raise ValueError(f"joints: unknown joint {name!r}")
+        dofs.append(int(model.jnt_dofadr[jid]))
+    return dofs
+
+
+def _clip_to_limits(model: mujoco.MjModel, qpos: np.ndarray) -> None:
+    """Clip ``qpos`` (in place) just inside every limited joint's range."""
+    lo, hi = model.jnt_range.T
+    lim = model.jnt_limited.astype(bool)
+    adr = model.jnt_qposadr
+    qpos[adr[lim]] = np.clip(qpos[adr[lim]], lo[lim] + 1e-6, hi[lim] - 1e-6)
+
+
 @dataclass(frozen=True)
 class IKResult:
     """Outcome of one solve: ``qpos`` (the model's full vector), remaining error (m), iterations."""
@@ -144,16 +163,8 @@ class PointIK:
         q0 = np.asarray(qpos0, dtype=float).copy()
         if q0.shape != (self.model.nq,):
             raise ValueError(f"qpos0: expected shape ({self.model.nq},), got {q0.shape}")
-        dofs = []
-        for name in joints:
-            jid = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_JOINT, name)
-            if jid < 0:
-                raise ValueError(f"joints: unknown joint {name!r}")
-            dofs.append(int(self.model.jnt_dofadr[jid]))
-        lo, hi = self.model.jnt_range.T
-        lim = self.model.jnt_limited.astype(bool)
-        adr = self.model.jnt_qposadr
-        q0[adr[lim]] = np.clip(q0[adr[lim]], lo[lim] + 1e-6, hi[lim] - 1e-6)
+        dofs = _joint_dofs(self.model, joints)
+        _clip_to_limits(self.model, q0)
         task = self._task(frame)
         task.set_target(mink.SE3.from_translation(target))
         self.configuration.update(q0)
@@ -349,16 +360,8 @@ class StanceIK:
         q0 = np.asarray(qpos0, dtype=float).copy()
         if q0.shape != (self.model.nq,) or not np.all(np.isfinite(q0)):
             raise ValueError(f"qpos0: expected {self.model.nq} finite values, got {q0.shape}")
-        dofs = list(range(6))  # the free joint's
-        for name in joints:
-            jid = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_JOINT, name)
-            if jid < 0:
-                raise ValueError(f"joints: unknown joint {name!r}")
-            dofs.append(int(self.model.jnt_dofadr[jid]))
-        lo, hi = self.model.jnt_range.T
-        lim = self.model.jnt_limited.astype(bool)
-        adr = self.model.jnt_qposadr
-        q0[adr[lim]] = np.clip(q0[adr[lim]], lo[lim] + 1e-6, hi[lim] - 1e-6)
+        dofs = list(range(6)) + _joint_dofs(self.model, joints)  # the free joint's first
+        _clip_to_limits(self.model, q0)
         cfg = self.configuration
         cfg.update(q0)
         self.posture.set_target(q0)
