@@ -45,16 +45,17 @@ PAD_THICKNESS = 0.01
 PAD_SINK = 0.002  # a pad's inner face lies this far inside its link's primitive [m]: no gap
 PAD_RGBA = (0.2, 0.6, 1.0, 1.0)
 GROUND_POINTS: dict[str, tuple[str, tuple[float, float, float]]] = {
-    "left_arm": ("l_hand", (0.167, -0.010, 0.012)),
-    "right_arm": ("r_hand", (-0.164, -0.013, 0.020)),
-    "left_leg": ("l_lower_leg", (0.072, -0.019, 0.019)),
-    "right_leg": ("r_lower_leg", (0.071, 0.021, 0.019)),
+    "left_arm": ("l_hand", (0.167, -0.011, 0.012)),
+    "right_arm": ("r_hand", (-0.167, -0.012, 0.013)),
+    "left_leg": ("l_lower_leg", (0.071, -0.021, 0.019)),
+    "right_leg": ("r_lower_leg", (0.071, 0.02, 0.019)),
 }
 """Where each limb meets the ground on all fours: a frame and a point (m) in it
-(``SimRobot.ground_points``).  Measured: the mean position of the floor contacts of each hand
-and shin in its link's frame, the crawl of commit c25e871, 20 s, seed 0, on the flat and on an 8
-deg slope (the two agree within 7 mm, the right hand within 13 mm).  The crawler uses them, with
-the kinematics and the base orientation, to estimate the incline it crawls on."""
+(``SimRobot.ground_points``).  Measured by ``experiments/ground_points.py`` (the facing pads
+and the defaults searched with probes, 2026-12-17, 20 s, tuning seed 0): the force-weighted
+mean of each hand's and shin's floor contacts in its link's frame, averaged over the flat and
+an 8 deg slope (the two agree within 2.2 mm); the hands mirror within 1 mm.  The crawler uses
+them, with the kinematics and the base orientation, to estimate the incline it crawls on."""
 
 # The posture (rad) in which the pads are placed on the faces that point down.
 PAD_REFERENCE_POSTURE: dict[str, float] = {
