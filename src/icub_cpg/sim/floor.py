@@ -20,7 +20,21 @@ from icub_cpg.sim.model import FLOOR_FRICTION
 if TYPE_CHECKING:
     from icub_cpg.sim.worlds import Obstacle, Target
 
-__all__ = ["add_object", "floor_normal", "slope_quat", "tilt_floor"]
+__all__ = [
+    "PLATE_LIFT",
+    "PLATE_THICKNESS",
+    "add_object",
+    "floor_normal",
+    "slope_quat",
+    "tilt_floor",
+]
+
+PLATE_LIFT = 0.01
+"""Height (m) of a marker plate's lower edge above the floor."""
+PLATE_THICKNESS = 0.004
+"""Thickness (m) of a marker plate, standing out of its face (visual only)."""
+PLAIN_RGBA = (0.55, 0.55, 0.6, 1.0)
+"""Colour of an object that carries marker plates."""
 
 
 def slope_quat(degrees: float) -> np.ndarray:
@@ -63,8 +77,22 @@ def add_object(
         gtype, size = mujoco.mjtGeom.mjGEOM_BOX, [sx / 2, sy / 2, sz / 2]
     else:
         gtype, size = mujoco.mjtGeom.mjGEOM_CYLINDER, [sx / 2, sz / 2, 0.0]
+    plates = obj.marker_side > 0.0
+    look = {"rgba": list(PLAIN_RGBA)} if plates else {
+        "material": marker_material(spec, obj.marker_id)}  # fmt: skip
     body.add_geom(
-        name=f"{name}_geom", type=gtype, size=size, material=marker_material(spec, obj.marker_id),
+        name=f"{name}_geom", type=gtype, size=size, **look,
         contype=1 if solid else 0, conaffinity=1 if solid else 0,
         friction=list(FLOOR_FRICTION),
     )  # fmt: skip
+    if plates:  # one square plate on each vertical face, standing PLATE_THICKNESS out of it
+        h, t = obj.marker_side / 2, PLATE_THICKNESS / 2
+        z = -sz / 2 + PLATE_LIFT + h
+        faces = ((sx / 2 + t, 0.0, (t, h, h)), (-sx / 2 - t, 0.0, (t, h, h)),
+                 (0.0, sy / 2 + t, (h, t, h)), (0.0, -sy / 2 - t, (h, t, h)))  # fmt: skip
+        for k, (px, py, half) in enumerate(faces):
+            body.add_geom(
+                name=f"{name}_plate{k}", type=mujoco.mjtGeom.mjGEOM_BOX, size=list(half),
+                pos=[px, py, z], material=marker_material(spec, obj.marker_id),
+                contype=0, conaffinity=0,
+            )  # fmt: skip

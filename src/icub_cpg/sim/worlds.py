@@ -12,7 +12,10 @@ world)`` an ``MjData`` with the robot placed.
 * ``Obstacle`` / ``Target``: static box or cylinder standing on the floor at ``pos`` (x, y), with
   an ArUco marker (``cv2.aruco`` DICT_4X4_50, id ``marker_id``; ``sim.aruco``) on its top and
   sides.  Bodies are named ``obstacle_<i>`` / ``target_<i>`` (or ``name``).  Obstacles are
-  collidable, targets are visual only (contype 0) unless ``solid=True``.
+  collidable, targets are visual only (contype 0) unless ``solid=True``.  With ``marker_side``
+  > 0 a box is plain grey and carries square marker plates of that side on its four vertical
+  faces, ``floor.PLATE_LIFT`` above the floor (low: the eyes on all fours look down, see
+  ``docs/scenario.md``), so that every face shows an undistorted square marker.
 * ``DrumStand(...)``: fixed-base drumming (built by ``sim.drumstand``, played through
   ``sim.drums``): the robot held at the hips, sticks in its hands, drums and pedals with
   ArUco markers and touch sensors.  Default layout ``DEFAULT_DRUMS`` (coordinates relative to
@@ -113,6 +116,10 @@ class _Object:
     marker_id: int = 0
     yaw: float = 0.0
     name: str = ""
+    marker_side: float = 0.0
+    """0: the marker texture covers every face; > 0: square marker plates of this side (m) on
+    the four vertical faces of a box (each face at least this wide, and this tall above
+    ``floor.PLATE_LIFT``)."""
 
     def __post_init__(self):
         if self.shape not in ("box", "cylinder"):
@@ -131,6 +138,14 @@ class _Object:
         object.__setattr__(self, "marker_id", check_marker_id("marker_id", self.marker_id))
         if self.name and not self.name.replace("_", "").isalnum():
             raise ValueError(f"name must be alphanumeric/underscore, got {self.name!r}")
+        side = finite("marker_side", self.marker_side, 0.0, OBJECT_SIZE[1])
+        object.__setattr__(self, "marker_side", side)
+        if side > 0.0:
+            if self.shape != "box":
+                raise ValueError("marker_side: marker plates go on boxes only")
+            if side > min(size[0], size[1]) or side + floor.PLATE_LIFT > size[2]:
+                raise ValueError(f"marker_side: a {side} m plate does not fit on a face of "
+                                 f"{size[0]} x {size[2]} m or {size[1]} x {size[2]} m")  # fmt: skip
 
 
 @dataclass(frozen=True)
