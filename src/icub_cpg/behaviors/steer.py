@@ -43,6 +43,8 @@ __all__ = [
     "Field",
     "FieldPlanner",
     "Peak",
+    "clearance",
+    "planar_run",
     "turn_input",
 ]
 

@@ -116,11 +116,12 @@ def build_parser() -> argparse.ArgumentParser:
                    help="networks in the batch benchmark, 1 to 1000000 (default 1024)")  # fmt: skip
     b.set_defaults(func=cmd_bench)
 
-    from icub_cpg.cli import crawl, drum, search, sim_commands
+    from icub_cpg.cli import crawl, drum, scenario, search, sim_commands
 
     sim_commands.register(sub)
     crawl.register(sub)
     drum.register(sub)
+    scenario.register(sub)
     search.register(sub)
     return p
 

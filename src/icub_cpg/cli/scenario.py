@@ -1,0 +1,63 @@
+"""``icub-cpg scenario``: crawl to the toy around the obstacles the robot sees (seed Sec. 6)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import Any
+
+from icub_cpg.cli.options import (
+    DEFAULT_MODEL,
+    UsageError,
+    add_seed,
+    integer,
+    model,
+    model_help,
+    output_path,
+)
+
+
+def cmd_scenario(args: argparse.Namespace) -> dict[str, Any]:
+    """Run ``icub-cpg scenario``: its JSON result."""
+    from icub_cpg.runs.layout import load_layout, random_layout
+
+    if (args.layout is None) == (args.random_layout is None):
+        raise UsageError("--layout / --random-layout: give exactly one of them")
+    video = output_path("--video", args.video, (".mp4",))
+    plot = output_path("--plot", args.plot, (".png", ".pdf", ".svg"))
+    if args.layout is not None:
+        try:
+            layout = load_layout(args.layout)
+        except ValueError as exc:
+            raise UsageError(f"--layout {args.layout}: {exc}") from None
+    else:
+        layout = random_layout(args.random_layout)
+    from icub_cpg.runs.scenario import run_scenario
+
+    run = run_scenario(layout, model=args.model, seed=args.seed, randomize=args.randomize,
+                       video=video, progress=None if args.json else "scenario")  # fmt: skip
+    if plot is not None:
+        from icub_cpg.runs.scenario_plot import scenario_figure
+
+        scenario_figure(run).savefig(plot, dpi=110)
+        print(f"wrote {plot}", file=sys.stderr)
+    return run.result
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add the ``scenario`` command."""
+    p = sub.add_parser("scenario", help="crawl to the toy around the obstacles it sees "
+                       "(navigation; the sit/reach phases are not built yet)")  # fmt: skip
+    p.add_argument("--layout", metavar="FILE", help="a room layout (YAML, docs/scenario.md)")
+    p.add_argument("--random-layout", metavar="SEED", type=integer(0, 2**32 - 1),
+                   help="a random room from SEED, 0 to 4294967295: the toy 1.5-3 m away, "
+                        "1-3 obstacles")  # fmt: skip
+    p.add_argument("--model", type=model, default=DEFAULT_MODEL, help=model_help())
+    add_seed(p)
+    p.add_argument("--randomize", metavar="SEED", type=integer(0, 2**32 - 1),
+                   help="run on randomized physics drawn from SEED (as for crawl; default: "
+                        "nominal physics)")  # fmt: skip
+    p.add_argument("--video", help="write an MP4 of the run (.mp4)")
+    p.add_argument("--plot", help="write the seed's Fig 14 from the run (.png, .pdf or .svg)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=cmd_scenario, emits=True)
