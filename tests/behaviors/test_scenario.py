@@ -1,0 +1,84 @@
+"""The scenario's sequencer, and the navigation getting object positions only from its eyes."""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import numpy as np
+
+from icub_cpg.behaviors.scenario import PHASES, PhaseRecord, Sequencer, navigation_phases
+from icub_cpg.robot.protocol import Reading
+
+SRC = Path(__file__).resolve().parents[2] / "src" / "icub_cpg"
+
+
+class Timed:
+    """A phase that is over after ``n`` updates, with ``outcome``."""
+
+    def __init__(self, n: int, outcome: str = "done") -> None:
+        self.n, self.result, self.calls = n, outcome, 0
+
+    def start(self, robot, reading) -> None:
+        self.started = reading.time
+
+    def update(self, reading) -> np.ndarray:
+        self.calls += 1
+        return np.zeros(3)
+
+    def outcome(self) -> str | None:
+        return self.result if self.calls >= self.n else None
+
+
+def reading(t: float) -> Reading:
+    return Reading(time=t, q=np.zeros(3), dq=np.zeros(3), touch={})
+
+
+def run(seq: Sequencer, ticks: int) -> None:
+    seq.start(object(), reading(0.0))
+    for k in range(ticks):
+        if seq.finished:
+            break
+        seq.update(reading(0.01 * (k + 1)))
+
+
+def test_phases_run_in_order_and_missing_ones_are_not_run() -> None:
+    a, b = Timed(3), Timed(2)
+    seq = Sequencer([("sit_to_all_fours", None), ("look", a), ("crawl", b), ("reach", None)])
+    run(seq, 20)
+    assert seq.finished and seq.failure is None
+    got = [(r.name, r.status) for r in seq.records]
+    assert got == [("sit_to_all_fours", "not_run"), ("look", "done"), ("crawl", "done"),
+                   ("reach", "not_run")]  # fmt: skip
+    assert seq.records[0].start_s is None and seq.records[3].start_s is None
+    assert seq.records[1].start_s == 0.0 and seq.records[2].start_s == 0.03
+
+
+def test_a_failing_phase_ends_the_run_with_its_reason() -> None:
+    after = Timed(1)
+    seq = Sequencer([("look", Timed(2, "failed: no eyes")), ("crawl", after)])
+    run(seq, 20)
+    assert seq.failure == "look: no eyes"
+    assert seq.records[0] == PhaseRecord("look", 0.0, "failed", "no eyes")
+    assert seq.records[1].status == "not_run" and after.calls == 0
+
+
+def test_the_scenario_lists_every_phase_and_fakes_none() -> None:
+    _, phases = navigation_phases({})
+    assert tuple(n for n, _ in phases) == PHASES
+    missing = {n for n, p in phases if p is None}
+    assert missing == {"sit_to_all_fours", "reach", "sit"}
+
+
+def test_navigation_code_never_imports_the_simulator() -> None:
+    files = [SRC / "behaviors" / "scenario.py", SRC / "behaviors" / "steer.py",
+             SRC / "perception" / "room.py"]  # fmt: skip
+    for f in files:
+        tree = ast.parse(f.read_text())
+        for node in ast.walk(tree):
+            if isinstance(node, ast.ImportFrom):
+                assert not (node.module or "").startswith(("icub_cpg.sim", "mujoco")), f
+            if isinstance(node, ast.Import):
+                assert all(not a.name.startswith(("icub_cpg.sim", "mujoco")) for a in node.names)
+            if isinstance(node, ast.Attribute):  # no reaching into a backend's world
+                assert node.attr not in ("model", "data", "world", "xpos", "body_pos"), (f, node)
