@@ -67,6 +67,9 @@ SCAN_YAW = 0.45
 """Amplitude (rad) of the slow neck-yaw scan while crawling ..."""
 SCAN_PERIOD_S = 5.0
 """... and its period (s)."""
+SEARCH_PERIOD_S = 4.0
+"""While the toy is not on the map, the neck's yaw sweeps +-:data:`LOOK_YAW` with this period
+(s) instead: a toy hidden behind an obstacle at first is beside the robot once it is passed."""
 GAZE_TARGET_M = 1.2
 """Closer than this (m) to the mapped toy, the head looks at it instead of scanning."""
 BODY_AHEAD = 0.1
@@ -413,6 +416,8 @@ class CrawlToTarget:
         if tr is not None and np.linalg.norm(tr.xy - p) < GAZE_TARGET_M:
             d = tr.xy - p
             yaw = _wrap(math.atan2(d[1], d[0]) - psi)
+        elif tr is None:  # searching: the whole of the neck's yaw range
+            yaw = LOOK_YAW * math.sin(2 * math.pi * t / SEARCH_PERIOD_S)
         else:
             yaw = 0.5 * err + SCAN_YAW * math.sin(2 * math.pi * t / SCAN_PERIOD_S)
         return nav.gaze(targets, reading, yaw)
