@@ -87,3 +87,11 @@ def test_an_obstacle_in_the_way_is_not_hit_and_the_result_is_strict() -> None:
 def test_run_episode_is_what_drives_it() -> None:  # the one loop every caller uses
     assert run_scenario.__module__ == "icub_cpg.runs.scenario"
     assert callable(run_episode)
+
+
+def test_same_layout_and_seed_same_run() -> None:
+    layout = parse_layout(ON_LINE)
+    a = run_scenario(layout, seed=23, duration=6.0)
+    b = run_scenario(layout, seed=23, duration=6.0)
+    assert a.nav.path == b.nav.path
+    assert a.result["map_error_m"] == b.result["map_error_m"]
