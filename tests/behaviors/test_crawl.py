@@ -307,3 +307,22 @@ def test_a_full_turn_steps_the_inner_side_backwards_without_a_jump() -> None:
         assert scale == pytest.approx(-0.5 if limb in (0, 2) else 1.0, abs=0.02), limb
     step = np.abs(np.diff(pitch, axis=0))
     assert step[495:520].max() < step[300:495].max() + 0.01  # no jump at the change (499)
+
+
+def test_the_heading_hold_steers_to_a_heading_it_is_given() -> None:
+    # a reference 0.5 rad to the left of the start heading: the hold turns left, at its limit
+    from icub_cpg.behaviors.crawl import heading
+    from icub_cpg.sim.robot import SimRobot
+
+    robot = SimRobot(seed=SEED)
+    crawler = Crawler(CrawlParams())
+    r0 = robot.read()
+    crawler.start(robot, r0)
+    crawler.hold_heading(heading(r0.base_quat) + 0.5)
+    crawler.update(r0)
+    assert crawler._turn_now == pytest.approx(CrawlParams().heading_limit)
+    crawler.hold_heading(heading(r0.base_quat) - 0.5)
+    crawler.update(r0)
+    assert crawler._turn_now == pytest.approx(-CrawlParams().heading_limit)
+    with pytest.raises(ValueError, match=r"^heading_rad:"):
+        crawler.hold_heading(float("nan"))

@@ -377,6 +377,14 @@ class Crawler:
             a=p.hopf_rate,
         )
 
+    def hold_heading(self, heading_rad: float) -> None:
+        """Make ``heading_rad`` (rad, the crawling direction in the world, as :func:`heading`)
+        the heading hold's reference from now on (default: the heading at the start); the hold
+        acts while the turn input is 0.  A planner steering the crawl calls it every tick."""
+        if not math.isfinite(heading_rad):
+            raise ValueError(f"heading_rad: expected a finite angle, got {heading_rad!r}")
+        self._heading0 = float(heading_rad)
+
     def with_changes(self, **changes: float | bool) -> CrawlParams:
         """The current parameters with some changed (validated: an unknown name or a bad
         value raises ValueError naming the field)."""

@@ -345,8 +345,7 @@ class CrawlToTarget:
 
     The heading controller is the crawler's own heading hold (``turn = 0``), made
     proportional (gain :data:`~icub_cpg.behaviors.steer.HEADING_GAIN`, limit 1, no integral)
-    and given the planner's heading as its reference: the crawler is passed the reading with
-    the base orientation turned about the vertical by (start heading - wanted heading), so its
+    and given the planner's heading as its reference (:meth:`Crawler.hold_heading`), so its
     error is the heading minus the wanted one.  (A commanded ``turn`` would be eased in only
     from 3 s after the crawl starts, a straight run-in of ~0.6 m; the hold steers at once.)
     A wanted heading more than :data:`BEHIND` off is clamped to that, on the side of the
@@ -410,9 +409,8 @@ class CrawlToTarget:
         if turn != self._turn:
             self._turn = turn
             self.turn_log.append((reading.time, turn))
-        q = reading.base_quat if reading.base_quat is not None else np.array([0, 0, 1.0, 0])
-        steered = replace(reading, base_quat=_yaw_quat(self._crawl_heading0() - wanted, q))
-        targets = self.crawler.update(steered)
+        self.crawler.hold_heading(_wrap(wanted))
+        targets = self.crawler.update(reading)
         if tr is not None and np.linalg.norm(tr.xy - p) < GAZE_TARGET_M:
             d = tr.xy - p
             yaw = _wrap(math.atan2(d[1], d[0]) - psi)
@@ -422,23 +420,12 @@ class CrawlToTarget:
             yaw = 0.5 * err + SCAN_YAW * math.sin(2 * math.pi * t / SCAN_PERIOD_S)
         return nav.gaze(targets, reading, yaw)
 
-    def _crawl_heading0(self) -> float:
-        """The heading the crawler's hold holds (its start heading)."""
-        return self._psi0
-
     def outcome(self) -> str | None:
         return self._out
 
 
 def _wrap(a: float) -> float:
     return (a + math.pi) % (2 * math.pi) - math.pi
-
-
-def _yaw_quat(angle: float, q: np.ndarray) -> np.ndarray:
-    """The quaternion (w, x, y, z) ``q`` turned by ``angle`` (rad) about the world vertical."""
-    c, s = math.cos(angle / 2), math.sin(angle / 2)
-    w, x, y, z = (float(v) for v in q)
-    return np.array([c * w - s * z, c * x - s * y, c * y + s * x, c * z + s * w])
 
 
 class StopCrawl:
