@@ -105,9 +105,10 @@ def main() -> None:
 
 Written by `python experiments/transition_report.py` (commit {commit}); a summary of every
 run is in `transitions.json`.  Start seeds {SEEDS[0]}-{SEEDS[-1]} (`runs.seeds.holdout(20)`:
-held out, no keyframe was chosen on them; the keyframes were found on tuning seed 0); randomized
-physics: held-out draws {DRAWS[0]}-{DRAWS[-1]} (`runs.seeds.PHYSICS_SEEDS`), one per start
-seed.  A run meets the targets when it ends in its posture (root height in
+held out, no keyframe was chosen on them; the keyframes were chosen on tuning
+seeds 0-19); randomized physics: held-out draws {DRAWS[0]}-{DRAWS[-1]} (`runs.seeds.PHYSICS_SEEDS`;
+tuning used draws 0-47), one per start seed.  A run meets the targets when it ends in its
+posture (root height in
 `sim.robot.POSTURE_BANDS`, only `runs.transition.ALLOWED_ON_FLOOR` bodies on the floor), in
 <= {MAX_S:g} s, without a fall, and no robot-robot contact pressed harder than {MAX_SELF_N:g} N.
 "ends in posture" counts runs that end there without a fall whatever their time and contacts;

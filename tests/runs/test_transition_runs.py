@@ -46,13 +46,13 @@ def test_sitting_to_all_fours_ends_on_all_fours_without_a_fall() -> None:
     assert starts == sorted(starts) and starts[1] > 0.3  # each keyframe waited on the body
 
 
-@pytest.mark.xfail(strict=True, reason="the folded left leg presses the left arm (~150-230 N)")
+@pytest.mark.xfail(strict=True, reason="the folded left leg presses the left arm (~100-180 N)")
 def test_sitting_to_all_fours_keeps_self_contacts_below_20_n() -> None:
     out = summary(transition_once("sitting", "all_fours", seed=SEED))
     assert out["self_collision_peak_n"] <= 20.0
 
 
-@pytest.mark.xfail(strict=True, reason="the legs brush the forearms as they swing in (~170 N)")
+@pytest.mark.xfail(strict=True, reason="the legs brush the forearms as they swing in (~190-240 N)")
 def test_all_fours_to_sitting_keeps_self_contacts_below_20_n() -> None:
     out = summary(transition_once("all_fours", "sitting", seed=SEED))
     assert out["self_collision_peak_n"] <= 20.0

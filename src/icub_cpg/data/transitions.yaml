@@ -30,7 +30,7 @@ values:
         wait: {converged_rad: 0.15, steady_radps: 0.3, tilt_deg: [0, 25]}
         timeout_s: 3.0
       - name: legs_up
-        joints: {hip_pitch: 1.9}
+        joints: {hip_pitch: 1.9, ankle_pitch: -0.3}
         rate: 0.8
         wait: {converged_rad: 0.15, steady_radps: 0.3}
         timeout_s: 3.0
@@ -56,13 +56,13 @@ values:
         wait: {converged_rad: 0.2, steady_radps: 0.3}
         timeout_s: 3.0
       - name: spread_right
-        joints: {torso_pitch: 0.8, r_hip_roll: 1.6, r_hip_yaw: -1.3, r_shoulder_pitch: -0.8,
+        joints: {torso_pitch: 1.0, r_hip_roll: 1.6, r_hip_yaw: -1.3, r_shoulder_pitch: -0.8,
                  r_shoulder_roll: 2.2, r_elbow: 0.3}
         rate: 0.8
         wait: {converged_rad: 0.2, steady_radps: 0.3}
         timeout_s: 3.0
       - name: fold_right
-        joints: {r_knee: -2.1}
+        joints: {r_knee: -2.1, r_shoulder_pitch: -0.3, r_shoulder_roll: 1.0}
         rate: 0.8
         wait: {converged_rad: 0.2, steady_radps: 0.3}
         timeout_s: 3.0
@@ -83,14 +83,30 @@ provenance:
     command: >-
       not searched: keyframes found by hand in scratch simulations (render and look, measure
       root height, tilt, pads and self-contacts after each keyframe), on start seed 0
-      (runs.seeds.TUNING_SEEDS), iCubGazeboV2_5, nominal physics
-    seeds: start seed 0 (tuning seeds); no held-out seed or randomized draw looked at
+      (runs.seeds.TUNING_SEEDS), iCubGazeboV2_5, nominal physics.
+      Then (2026-12-17, robustness; legs_up ankle_pitch -0.3, was 0.5):
+      not searched: the same scratch harness, start seeds 4-19 with tuning draws 0-47
+      (randomized; seed 4+i with draw i) and seeds 4-19 nominal, iCubGazeboV2_5.  Every failing draw has a high
+      floor friction (x1.18-1.44): the feet grip the floor while the legs turn up in legs_up,
+      the robot rocks back (root tilt to ~50 deg) and falls or times out in legs_in / sit.
+      Tried: legs_up torso pitch 0.3 or 0.5, rate 0.4, knee -0.8, hip pitch 1.7, ankle pitch
+      0, -0.3, -0.5, legs_in rate 0.5 or 0.6, legs_in torso pitch 0.3.  Kept: ankle pitch -0.3
+      in legs_up (was 0.5 from straddle): the feet turn off the floor as the legs turn up
+    seeds: >-
+      start seed 0 (tuning seeds); no held-out seed or randomized draw looked at.
+      Then (2026-12-17, robustness; legs_up ankle_pitch -0.3, was 0.5):
+      start seeds 4-19 (tuning seeds) and tuning randomized draws 0-47; no held-out seed or
+      draw looked at before the report
     date: "2026-12-17"
     objective: >-
       Not a number: the transition ends in its posture band with only the allowed bodies on
       the floor and no fall; checked with icub-cpg transition all-fours sitting --seed 0
-      (8.1 s; its legs brush the forearms while they swing in, ~165 N)
-    commit: "2922caf 'Posture transitions: keyframe manager ...' (legs_up/sit waits and the dropped elbows keyframe: ab557f8)"
+      (8.1 s; its legs brush the forearms while they swing in, ~165 N).
+      Then (2026-12-17, robustness; legs_up ankle_pitch -0.3, was 0.5):
+      Not a number: no fall and ends seated.  Draws 0-47: base 38/48, ankle 0 43/48, ankle
+      -0.3 44/48 (the others: falls at draws 37, 38, 43, a sit tilt timeout at draw 17),
+      ankle -0.5 40/48, torso pitch 0.3 8/48, rate 0.4 35/48; seeds 4-19 nominal 16/16
+    commit: "2922caf 'Posture transitions: keyframe manager ...' (legs_up/sit waits and the dropped elbows keyframe: ab557f8); made robust 2026-12-17: this entry's last commit, 'transitions: both hands down while the right knee folds ...'"
   - values: [sitting_to_all_fours]
     command: >-
       not searched: the infants' side-sit path (seed Fig. 12) found by hand in scratch
@@ -100,15 +116,37 @@ provenance:
       S in 0-3 (runs.seeds.TUNING_SEEDS), iCubGazeboV2_5, nominal physics.  The fold-left-first
       order, then the right leg spread with the right arm raised out of its way, then its
       knee, then the lean onto both hands (the side-sit), then all fours; the side_sit and
-      all_fours keyframes are the side-sit round trip found from all fours (docs/transitions.md)
+      all_fours keyframes are the side-sit round trip found from all fours (docs/transitions.md).
+      Then (2026-12-17, robustness; spread_right torso_pitch 1.0, fold_right right hand down):
+      not searched: scratch variants of one or two keyframe fields (/tmp harness that runs
+      runs.transition.transition_once with a modified copy of this file), each run on the
+      transition's failing tuning runs (seeds 5, 8 nominal; seeds 4-17 with draws 0-13 that
+      fell) then on all of start seeds 4-19 (nominal) and seeds 4-19 with draws 0-15, 16-31
+      and 32-47 (randomized; seed 4+i with draw i, 16+i, 32+i), iCubGazeboV2_5.  Traces (root tilt, pads, renders) showed the
+      failing runs tip over at fold_right with only the left hand down (the right arm raised
+      out of the leg's way) and, on low-friction draws (0.52-0.67), already tilting back in
+      spread_right.  Tried: fold_right at rate 0.4, torso pitch 0.4 or 1.0, torso roll -0.3 or
+      0.3, left elbow straight, both arms or the left arm at their all-fours values, fold_right
+      and side_sit merged, the right hand propped (shoulder pitch -0.3, roll 1.0) with and
+      without spread_right's torso pitch 1.0.  Kept: spread_right torso pitch 1.0 (was 0.8)
+      and the right hand brought down beside the folding leg in fold_right (r_shoulder_pitch
+      -0.3, r_shoulder_roll 1.0), so that both hands are on the floor while the knee folds
     seeds: >-
       start seeds 0-3 (tuning seeds); tuning randomized draws 0 and 1 (seed 0) looked at
       after the choice: both fall backwards at fold_right (3.3-3.6 s); no held-out seed
-      looked at before the report
+      looked at before the report.
+      Then (2026-12-17, robustness; spread_right torso_pitch 1.0, fold_right right hand down):
+      start seeds 4-19 (tuning seeds; 0-3 used before) and tuning randomized draws 0-47; no
+      held-out seed or draw looked at before the report
     date: "2026-12-17"
     objective: >-
       Not a number: ends on all fours (root in band, only allowed bodies on the floor), no
       fall, <= 8 s.  Seeds 0-3: all succeed, 6.38-6.64 s, root 0.361 m, self-contact 152-232 N
       (the folded left shin and foot against the left forearm and hand while leaning over;
-      target <= 20 N not met)
-    commit: this entry's commit ('sitting -> all fours through the side-sit ...')
+      target <= 20 N not met).
+      Then (2026-12-17, robustness; spread_right torso_pitch 1.0, fold_right right hand down):
+      Not a number: no fall and ends on all fours.  The 11 failing tuning runs: base 0/11, rate
+      0.4 4/11, torso pitch 1.0 4/11, right hand propped 8/11.  Draws 0-15: base 7/16, right
+      hand propped 13/16, with spread_right torso pitch 1.0 16/16; then seeds 4-19 nominal
+      16/16 (base 14/16), draws 16-31 16/16, draws 32-47 16/16 (6.3-6.6 s)
+    commit: "the side-sit: its commit ('sitting -> all fours through the side-sit ...'); made robust 2026-12-17: this entry's last commit, 'transitions: both hands down while the right knee folds ...'"
