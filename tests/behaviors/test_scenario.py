@@ -6,6 +6,7 @@ import ast
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from icub_cpg.behaviors.scenario import PHASES, PhaseRecord, Sequencer, navigation_phases
 from icub_cpg.robot.protocol import Reading
@@ -66,8 +67,11 @@ def test_a_failing_phase_ends_the_run_with_its_reason() -> None:
 def test_the_scenario_lists_every_phase_and_fakes_none() -> None:
     _, phases = navigation_phases({})
     assert tuple(n for n, _ in phases) == PHASES
-    missing = {n for n, p in phases if p is None}
-    assert missing == {"sit_to_all_fours", "reach", "sit"}
+    assert {n for n, p in phases if p is None} == {"reach", "sit"}
+    _, phases = navigation_phases({}, start="all_fours")
+    assert {n for n, p in phases if p is None} == {"sit_to_all_fours", "reach", "sit"}
+    with pytest.raises(ValueError, match=r"^start:"):
+        navigation_phases({}, start="standing")
 
 
 def test_navigation_code_never_imports_the_simulator() -> None:

@@ -3,6 +3,8 @@ obstacle; the robot the behaviour gets offers the Robot protocol and the eyes, n
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -11,6 +13,7 @@ from icub_cpg.behaviors.scenario import Sequencer, navigation_phases
 from icub_cpg.runs.layout import parse_layout
 from icub_cpg.runs.scenario import catalogue, room_world, run_scenario
 
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples" / "layouts"
 ON_LINE = {
     "robot": {"pos": [0.0, 0.0]},
     "target": {"pos": [3.0, 0.0], "marker_id": 0},
@@ -45,7 +48,7 @@ def test_the_look_phase_maps_the_room_through_the_protocol_alone() -> None:
     sim = SimRobot(world=world, seed=21)
     body = OnlyProtocol(sim)
     assert find(body, Eyes) is not None
-    nav, phases = navigation_phases(catalogue(layout))
+    nav, phases = navigation_phases(catalogue(layout), start="all_fours")
     seq = Sequencer(phases[:2])  # the look-around only
     run(body, seq, 4.2)
     sim.close()
@@ -61,8 +64,10 @@ def _path_y(run) -> np.ndarray:
 
 def test_a_moved_obstacle_moves_the_map_and_the_path() -> None:
     layout = parse_layout(ON_LINE)
-    still = run_scenario(layout, seed=21, duration=14.0)
-    moved = run_scenario(layout, seed=21, duration=14.0, moves=((4.5, 1, 1.5, 1.5),))
+    still = run_scenario(layout, seed=21, duration=14.0, start="all_fours")
+    moved = run_scenario(
+        layout, seed=21, duration=14.0, moves=((4.5, 1, 1.5, 1.5),), start="all_fours"
+    )
     assert np.linalg.norm(still.nav.map.tracks[1].xy - [1.5, 0.0]) < 0.05
     tr = moved.nav.map.tracks.get(1)
     assert tr is None or np.linalg.norm(tr.xy - [1.5, 1.5]) < 0.1  # followed or forgotten
@@ -73,7 +78,7 @@ def test_a_moved_obstacle_moves_the_map_and_the_path() -> None:
 
 
 def test_an_obstacle_in_the_way_is_not_hit_and_the_result_is_strict() -> None:
-    run = run_scenario(parse_layout(ON_LINE), seed=22, duration=14.0)
+    run = run_scenario(parse_layout(ON_LINE), seed=22, duration=14.0, start="all_fours")
     r = run.result
     assert r["collisions"] == 0 and not r["fell"]
     assert r["success"] is False and r["reached"] is False  # no reach, no sitting yet
@@ -92,6 +97,21 @@ def test_run_episode_is_what_drives_it() -> None:  # the one loop every caller u
 def test_same_layout_and_seed_same_run() -> None:
     layout = parse_layout(ON_LINE)
     a = run_scenario(layout, seed=23, duration=6.0)
-    b = run_scenario(layout, seed=23, duration=6.0)
+    b = run_scenario(layout, seed=23, duration=6.0)  # (from sitting)
     assert a.nav.path == b.nav.path
     assert a.result["map_error_m"] == b.result["map_error_m"]
+
+
+def test_from_sitting_onto_all_fours_then_crawling_to_the_toy() -> None:
+    # the seed's scenario up to the reach: the side-sit transition, the look, the crawl, the stop
+    # (held-out start seed 21, the issue's room)
+    from icub_cpg.runs.layout import load_layout
+
+    run = run_scenario(load_layout(EXAMPLES / "issue.yaml"), seed=21)
+    r = run.result
+    status = {p["name"]: p["status"] for p in r["phases"]}
+    assert status == {"sit_to_all_fours": "done", "look": "done", "crawl": "done",
+                      "stop": "done", "reach": "not_run", "sit": "not_run"}  # fmt: skip
+    assert r["arrived"] is True and not r["fell"] and r["collisions"] == 0
+    assert r["phases"][1]["start_s"] < 8.0  # on all fours within 8 s
+    assert r["success"] is False  # no reach, no sitting down yet

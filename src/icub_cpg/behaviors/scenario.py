@@ -4,9 +4,11 @@ around the obstacles the eyes see -> stop within reach -> reach -> sit.
 :class:`Sequencer` runs a list of phases, one after the other; each phase is a behaviour that
 also says when it is over (:class:`Phase`: ``outcome()`` -> None while it runs, ``"done"``, or
 ``"failed: why"``).  A failing phase ends the run with its reason.  A phase given as None is
-one this code cannot do yet (the sitting <-> all-fours transitions, the reach): it is recorded
-as not run, never as done, and the sequence goes on with the next phase that can run (the
-robot is then started in the posture the missing phase would have left it in).
+one this code cannot do yet (the reach, and so the sit-down after it): it is recorded as not
+run, never as done, and the sequence goes on with the next phase that can run.  The start on
+all fours skips the first phase the same way (the robot is then placed on all fours).  Each
+phase starts from the joint targets the previous one sent last (its ``start`` gets the reading
+with ``q`` replaced by them), so no target jumps at a hand-over.
 
 The navigation phases share a :class:`Navigation`: the eyes, the tracked map
 (:mod:`icub_cpg.perception.room`), the force-field planner (:mod:`icub_cpg.behaviors.steer`)
@@ -28,6 +30,7 @@ import numpy as np
 from icub_cpg.behaviors.crawl import Crawler, CrawlParams, heading
 from icub_cpg.behaviors.posture import PostureHold
 from icub_cpg.behaviors.steer import HEADING_GAIN, FieldPlanner, Peak, turn_input
+from icub_cpg.behaviors.transition import PostureTransition
 from icub_cpg.perception.markers import camera_pose
 from icub_cpg.perception.room import (
     ObjectInfo,
@@ -47,6 +50,7 @@ __all__ = [
     "PhaseRecord",
     "Sequencer",
     "StopCrawl",
+    "TransitionPhase",
     "navigation_phases",
 ]
 
@@ -153,6 +157,8 @@ class Sequencer:
         rec.start_s, rec.status = reading.time, "running"
         phase = self.phases[self._i][1]
         assert phase is not None and self._robot is not None
+        if self._last is not None:  # carry on from the last targets: no jump
+            reading = replace(reading, q=self._last.copy())
         phase.start(self._robot, reading)
 
     @property
@@ -424,6 +430,28 @@ class CrawlToTarget:
         return self._out
 
 
+class TransitionPhase:
+    """A posture transition (:class:`~icub_cpg.behaviors.transition.PostureTransition`, by its
+    ``transitions.yaml`` name) as a phase: done when its last keyframe's conditions held,
+    failed with its reason when a keyframe timed out."""
+
+    def __init__(self, name: str) -> None:
+        self.transition = PostureTransition(name)
+
+    def start(self, robot: Robot, reading: Reading) -> None:
+        self.transition.start(robot, reading)
+
+    def update(self, reading: Reading) -> np.ndarray:
+        return self.transition.update(reading)
+
+    def outcome(self) -> str | None:
+        if self.transition.succeeded:
+            return "done"
+        if self.transition.failure is not None:
+            return f"failed: {self.transition.failure}"
+        return None
+
+
 def _wrap(a: float) -> float:
     return (a + math.pi) % (2 * math.pi) - math.pi
 
@@ -463,13 +491,19 @@ class StopCrawl:
 
 
 def navigation_phases(
-    catalogue: Mapping[int, ObjectInfo], params: CrawlParams | None = None
+    catalogue: Mapping[int, ObjectInfo],
+    params: CrawlParams | None = None,
+    start: str = "sitting",
 ) -> tuple[Navigation, list[tuple[str, Phase | None]]]:
-    """The scenario's phases (:data:`PHASES`) with what this code can do: look, crawl and
-    stop; the transitions and the reach are None (not run)."""
+    """The scenario's phases (:data:`PHASES`) with what this code can do: from ``start``
+    (``sitting``: the transition onto all fours first; ``all_fours``: that phase not run), look,
+    crawl and stop; the reach and the sit-down after it are None (not run)."""
+    if start not in ("sitting", "all_fours"):
+        raise ValueError(f"start: expected 'sitting' or 'all_fours', got {start!r}")
     nav = Navigation(catalogue)
+    rise = TransitionPhase("sitting_to_all_fours") if start == "sitting" else None
     phases: list[tuple[str, Phase | None]] = [
-        ("sit_to_all_fours", None),
+        ("sit_to_all_fours", rise),
         ("look", LookAround(nav)),
         ("crawl", CrawlToTarget(nav, params)),
         ("stop", StopCrawl(nav)),

@@ -13,6 +13,7 @@ from icub_cpg.cli.options import (
     integer,
     model,
     model_help,
+    name,
     output_path,
 )
 
@@ -35,7 +36,8 @@ def cmd_scenario(args: argparse.Namespace) -> dict[str, Any]:
     from icub_cpg.runs.scenario import run_scenario
 
     run = run_scenario(layout, model=args.model, seed=args.seed, randomize=args.randomize,
-                       video=video, progress=None if args.json else "scenario")  # fmt: skip
+                       video=video, progress=None if args.json else "scenario",
+                       start=args.start)  # fmt: skip
     if plot is not None:
         from icub_cpg.runs.scenario_plot import scenario_figure
 
@@ -46,12 +48,15 @@ def cmd_scenario(args: argparse.Namespace) -> dict[str, Any]:
 
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``scenario`` command."""
-    p = sub.add_parser("scenario", help="crawl to the toy around the obstacles it sees "
-                       "(navigation; the sit/reach phases are not built yet)")  # fmt: skip
+    p = sub.add_parser("scenario", help="from sitting, crawl to the toy around the obstacles "
+                       "it sees (the reach and sit phases are not wired in yet)")  # fmt: skip
     p.add_argument("--layout", metavar="FILE", help="a room layout (YAML, docs/scenario.md)")
     p.add_argument("--random-layout", metavar="SEED", type=integer(0, 2**32 - 1),
                    help="a random room from SEED, 0 to 4294967295: the toy 1.5-3 m away, "
                         "1-3 obstacles")  # fmt: skip
+    p.add_argument("--start", type=name(("sitting", "all_fours")), default="sitting",
+                   help="start posture: sitting (the transition onto all fours first) or "
+                        "all-fours (default sitting)")  # fmt: skip
     p.add_argument("--model", type=model, default=DEFAULT_MODEL, help=model_help())
     add_seed(p)
     p.add_argument("--randomize", metavar="SEED", type=integer(0, 2**32 - 1),

@@ -27,6 +27,7 @@ from icub_cpg.robot.protocol import Reading, Robot
 from icub_cpg.robot.safety import SafeRobot
 from icub_cpg.runs.crawl import CRAWL_FALL, DEFAULT_MODEL
 from icub_cpg.runs.layout import MARKER_SIDE, Layout, start_frame
+from icub_cpg.runs.transition import TRANSITION_FALL
 from icub_cpg.runs.video import start_video
 from icub_cpg.sim.robot import SimRobot
 from icub_cpg.sim.room import ContactCounter, body_point, move_object, object_positions
@@ -94,19 +95,23 @@ def run_scenario(
     params: CrawlParams | None = None,
     moves: tuple[tuple[float, int, float, float], ...] = (),
     duration: float = MAX_S,
+    start: str = "sitting",
 ) -> ScenarioRun:
     """Run the scenario in ``layout``; ``moves``: (t s, marker id, x, y) obstacles moved to
-    (x, y) (start frame) at t (the map-follows test)."""
+    (x, y) (start frame) at t (the map-follows test); ``start``: ``sitting`` (the seed's
+    scenario: the transition onto all fours first) or ``all_fours`` (placed on all fours, that
+    phase not run).  A fall is judged by ``runs.transition.TRANSITION_FALL`` while the robot
+    gets onto all fours (it sits on its root link), by ``runs.crawl.CRAWL_FALL`` after."""
     world, names = room_world(layout)
     lay = start_frame(layout)
-    robot = SimRobot(world=world, model=model, seed=seed, randomize=randomize)
+    nav, phases = navigation_phases(catalogue(layout), params, start=start)
+    robot = SimRobot(world=world, model=model, seed=seed, randomize=randomize, posture=start)
     by_id = {b.marker_id: n for b, n in zip(lay.objects, names, strict=True)}
     counter = ContactCounter(robot, names[1:])
     toy_counter = ContactCounter(robot, names[:1])
     why_not = start_video(robot, video)
     if why_not:
         print(f"icub-cpg: {why_not}", file=sys.stderr)
-    nav, phases = navigation_phases(catalogue(layout), params)
     seq = Sequencer(phases)
     pending = sorted(moves)
 
@@ -121,7 +126,19 @@ def run_scenario(
             _, mid, x, y = pending.pop(0)
             move_object(robot, by_id[mid], x, y)
 
-    ep = run_episode(SafeRobot(robot), seq, duration, [CRAWL_FALL, Finished()],
+    class PhaseFall:
+        name = CRAWL_FALL.name
+
+        def checker(self, robot: Robot):
+            rising, crawling = TRANSITION_FALL.checker(robot), CRAWL_FALL.checker(robot)
+
+            def check(reading: Reading) -> str | None:
+                rule = rising if seq.current == "sit_to_all_fours" else crawling
+                return rule(reading)
+
+            return check
+
+    ep = run_episode(SafeRobot(robot), seq, duration, [PhaseFall(), Finished()],
                      on_tick=on_tick, progress=progress)  # fmt: skip
     fell = ep.ended_by == CRAWL_FALL.name
     if fell:
