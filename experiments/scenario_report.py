@@ -121,9 +121,10 @@ def write(rows: list[dict[str, Any]], n: int) -> None:
         f"{START_SEED0}-{START_SEED0 + n - 1} (held out); randomized physics: draws "
         f"1000-{999 + n}.  The example layouts: start seeds {START_SEED0}-{START_SEED0 + 2}.",
         "",
-        "`success` needs the reach and the sitting down, which are not built yet (those phases "
-        "are reported not run), so it is false everywhere; `arrived` is the navigation's own "
-        "result: the crawl stopped, not fallen, with the toy's footprint within 0.25 m of a "
+        "Every run starts sitting: the side-sit transition onto all fours is its first phase.  "
+        "`success` needs the reach and the sitting down, which are not wired in yet (those "
+        "phases are reported not run), so it is false everywhere; `arrived`: the robot got onto "
+        "all fours, the crawl stopped, not fallen, with the toy's footprint within 0.25 m of a "
         "shoulder and ahead of it (from the physics).  Collisions: robot-obstacle contact "
         "events from the physics; toy contacts (the hands touching the toy) are counted apart. "
         "Map error: the median over the mapped objects of |mapped - true| at the end of a run, "

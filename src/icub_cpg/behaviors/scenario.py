@@ -209,6 +209,9 @@ class Navigation:
     """(t s, {marker id: mapped (x, y)}) after every image."""
     images: int = 0
     crawler: Crawler | None = None
+    facing: float | None = None
+    """The heading (rad, map frame) the robot faced when the scenario started seated, facing
+    the room: where the crawl heads while the toy is not mapped yet (None: its own start)."""
 
     def __post_init__(self) -> None:
         self.map = ObjectMap(self.catalogue)
@@ -379,6 +382,8 @@ class CrawlToTarget:
         self.crawler.start(robot, reading)
         self._t0 = reading.time
         self._start_xy, self._psi0 = self.nav.point(reading)
+        if self.nav.facing is not None:  # look for the toy the way the seated robot faced
+            self._psi0 = self.nav.facing
 
     def update(self, reading: Reading) -> np.ndarray:
         nav = self.nav
@@ -435,10 +440,14 @@ class TransitionPhase:
     ``transitions.yaml`` name) as a phase: done when its last keyframe's conditions held,
     failed with its reason when a keyframe timed out."""
 
-    def __init__(self, name: str) -> None:
+    def __init__(self, name: str, nav: Navigation | None = None) -> None:
         self.transition = PostureTransition(name)
+        self.nav = nav
+        """Given: its ``facing`` is set to the heading at the start (the seated robot's)."""
 
     def start(self, robot: Robot, reading: Reading) -> None:
+        if self.nav is not None:
+            self.nav.facing = self.nav.point(reading)[1]
         self.transition.start(robot, reading)
 
     def update(self, reading: Reading) -> np.ndarray:
@@ -501,7 +510,7 @@ def navigation_phases(
     if start not in ("sitting", "all_fours"):
         raise ValueError(f"start: expected 'sitting' or 'all_fours', got {start!r}")
     nav = Navigation(catalogue)
-    rise = TransitionPhase("sitting_to_all_fours") if start == "sitting" else None
+    rise = TransitionPhase("sitting_to_all_fours", nav) if start == "sitting" else None
     phases: list[tuple[str, Phase | None]] = [
         ("sit_to_all_fours", rise),
         ("look", LookAround(nav)),
