@@ -72,6 +72,7 @@ BAD = [
     ([*SEARCH, "--duration", "0"], "--duration: expected more than 0"),
     ([*SEARCH, "--workers", "0"], "--workers: expected 1 to 256, got 0"),
     ([*SEARCH, "--scheduler", "localhost:8786"], "--scheduler: expected tcp://"),
+    ([*SEARCH, "--open-loop-probe"], "--open-loop-probe: compares with the drift probe"),
     (["search", "--out", "s.txt"], "--out: expected a .jsonl file name, got 's.txt'"),
     (["search", "--out", "/no/such/dir/s.jsonl"], "--out: folder '/no/such/dir' does not exist"),
 ]

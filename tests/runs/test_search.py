@@ -32,15 +32,19 @@ def test_a_run_scores_its_speed_capped_less_its_heading_and_diagonal_gap() -> No
     assert S.run_score(run(speed=0.05)) == pytest.approx(0.5, abs=EXACT)
     assert S.run_score(run(speed=0.3)) == pytest.approx(1.2, abs=EXACT)  # capped
     assert S.run_score(run(heading=-6.0)) == pytest.approx(0.8, abs=EXACT)  # |6|/30
-    assert S.run_score(run(gaps=(0.05, 0.25))) == pytest.approx(0.7, abs=EXACT)  # 2 x 0.15
-    assert S.run_score(run(gaps=(0.05, None))) == pytest.approx(0.2, abs=EXACT)  # None: 0.5
+    assert S.run_score(run(gaps=(0.05, 0.25))) == pytest.approx(
+        1 - 0.15 * S.DIAGONAL_WEIGHT, abs=EXACT
+    )
+    assert S.run_score(run(gaps=(0.05, None))) == pytest.approx(
+        1 - 0.4 * S.DIAGONAL_WEIGHT, abs=EXACT
+    )  # None: 0.5
     assert S.run_score(run(speed=0.3, heading=90.0, fell=True)) == 0.0
 
 
 def test_the_diagonals_come_from_the_phase_when_not_given() -> None:
     trot = {"left_leg": 0.0, "right_arm": 0.0, "left_arm": 0.5, "right_leg": 0.3}
     r = {"fell": False, "speed_mps": 0.1, "heading_change_deg": 0.0, "phase": trot}
-    assert S.run_score(r) == pytest.approx(1.0 - 2 * (0.2 - 0.1), abs=EXACT)
+    assert S.run_score(r) == pytest.approx(1.0 - S.DIAGONAL_WEIGHT * (0.2 - 0.1), abs=EXACT)
 
 
 def test_the_objective_charges_falls_and_the_slowest_surviving_run() -> None:
@@ -54,14 +58,16 @@ def test_the_objective_charges_falls_and_the_slowest_surviving_run() -> None:
                                    "slowest_mps": 0.1, "slow_cost": 0.0, "hands_cost": 0.0,
                                    "drift_deg_per_min": None, "drift_cost": 0.0,
                                    "slope_cost": 0.0, "stance_ratio": None,
-                                   "stance_cost": 0.0}, abs=EXACT)  # fmt: skip
+                                   "stance_cost": 0.0, "measured_stance_ratio": None,
+                                   "measured_stance_cost": 0.0, "open_loop_ratio": None,
+                                   "open_loop_cost": 0.0}, abs=EXACT)  # fmt: skip
 
     value, terms = objective([run(), run(speed=0.04)])  # mean 0.7; 0.04 short of 0.08
     assert terms["slow_cost"] == pytest.approx(0.5 * 0.04 / 0.08, abs=EXACT)
     assert value == pytest.approx(0.7 - 0.25, abs=EXACT)
 
-    value, terms = objective([run(heading=15.0, gaps=(0.3, 0.1))])  # 1 - 0.5 - 0.4
-    assert value == pytest.approx(0.1, abs=EXACT)
+    value, terms = objective([run(heading=15.0, gaps=(0.3, 0.1))])  # 1 - 0.5 - 4 x 0.2
+    assert value == pytest.approx(1 - 0.5 - S.DIAGONAL_WEIGHT * 0.2, abs=EXACT)
 
     value, terms = objective([run(fell=True)] * 3)  # nothing survived: counts as 0 m/s
     assert value == pytest.approx(0.0 - 1.0 - 0.5, abs=EXACT) and terms["slowest_mps"] is None
@@ -108,19 +114,66 @@ def test_the_probes_charge_drift_slope_and_stance_and_late_hands() -> None:
         objective([probe("drift")])
 
 
+def test_the_stance_probe_charges_a_measured_stance_that_does_not_follow_the_command() -> None:
+    base = [run(), run()]
+
+    def stance(mean: float | None, **kw: Any) -> dict[str, Any]:
+        return {**probe("stance", **kw), "stance_mean_s": mean}
+
+    _, terms = objective([*base, stance(0.6), stance(0.78)])  # 1.3 >= 1.25: free
+    assert terms["measured_stance_ratio"] == pytest.approx(1.3, abs=EXACT)
+    assert terms["measured_stance_cost"] == 0.0
+    _, terms = objective([*base, stance(0.6), stance(0.675)])  # 1.125: half of 0.25 short
+    assert terms["measured_stance_cost"] == pytest.approx(0.5 * 0.5, abs=EXACT)
+    _, terms = objective([*base, stance(0.7), stance(0.68)])  # shorter at the longer command
+    assert terms["measured_stance_cost"] == pytest.approx(0.5, abs=EXACT)
+    _, terms = objective([*base, stance(0.6), stance(None)])  # not measured: all of it
+    assert terms["measured_stance_cost"] == pytest.approx(0.5, abs=EXACT)
+    assert terms["measured_stance_ratio"] is None
+
+
+def test_the_open_loop_probe_charges_feedback_that_goes_less_far() -> None:
+    base = [run(), run()]
+
+    def pair(fb: float, ol: float, fb_fell: bool = False) -> list[dict[str, Any]]:
+        return [
+            {**probe("drift", fell=fb_fell), "distance_m": fb},
+            {**probe("openloop"), "distance_m": ol},
+        ]
+
+    value, terms = objective([*base, *pair(3.0, 2.9)])  # feedback further: free
+    assert terms["open_loop_ratio"] == pytest.approx(3.0 / 2.9, abs=EXACT)
+    assert terms["open_loop_cost"] == 0.0 and value == pytest.approx(1.0, abs=EXACT)
+    _, terms = objective([*base, *pair(2.7, 3.0)])  # 10 % short: half of it
+    assert terms["open_loop_cost"] == pytest.approx(0.5 * 0.1 / 0.2, abs=EXACT)
+    _, terms = objective([*base, *pair(2.0, 3.0)])  # a third short: all of it
+    assert terms["open_loop_cost"] == pytest.approx(0.5, abs=EXACT)
+    _, terms = objective([*base, *pair(3.0, 3.0, fb_fell=True)])  # a fall goes nowhere
+    assert terms["open_loop_cost"] == pytest.approx(0.5, abs=EXACT)
+    assert terms["open_loop_ratio"] == 0.0
+
+
 def test_a_screen_lists_its_probes_after_its_randomized_runs() -> None:
-    screen = Screen.first(2, 1, 30.0, drift_seeds=2, slope_seeds=1, stance_probe=True)
-    assert screen.kinds() == ["random"] * 2 + ["drift"] * 2 + ["slope"] + ["stance"] * 2
+    screen = Screen.first(2, 1, 30.0, drift_seeds=2, slope_seeds=1, stance_probe=True,
+                          open_loop_probe=True)  # fmt: skip
+    assert screen.kinds() == (["random"] * 2 + ["drift"] * 2 + ["slope"] + ["stance"] * 2
+                              + ["openloop"] * 2)  # fmt: skip
     jobs = screen.jobs(base_point())
-    assert len(jobs) == len(screen) == 7
-    assert [j.randomize for j in jobs] == [0, 1, None, None, None, None, None]
+    assert len(jobs) == len(screen) == 9
+    assert [j.randomize for j in jobs] == [0, 1] + [None] * 7
     assert [j.params.get("heading_gain") for j in jobs[2:4]] == [0.0, 0.0]
     assert jobs[0].params["heading_gain"] == base_point()["params"]["heading_gain"]
     assert (jobs[4].slope_deg, jobs[4].duration) == (S.PROBE_SLOPE_DEG, S.PROBE_DURATION_S)
-    assert [j.params["stance_s"] for j in jobs[5:]] == list(S.PROBE_STANCES)
+    assert [j.params["stance_s"] for j in jobs[5:7]] == list(S.PROBE_STANCES)
+    assert [(j.seed, j.params["feedback"], j.params["heading_gain"]) for j in jobs[7:]] == [
+        (jobs[2].seed, False, 0.0),
+        (jobs[3].seed, False, 0.0),
+    ]  # the drift crawls, open loop
     assert screen.cli_args() == ["--physics-seeds", "2", "--seeds", "1", "--duration", "30",
                                  "--drift-seeds", "2", "--slope-seeds", "1",
-                                 "--stance-probe"]  # fmt: skip
+                                 "--stance-probe", "--open-loop-probe"]  # fmt: skip
+    with pytest.raises(ValueError, match=r"^open_loop_probe: .*drift_seeds"):
+        Screen(open_loop_probe=True)
     assert "heading hold off" in screen.describe() and "8 deg uphill" in screen.describe()
     with pytest.raises(ValueError, match=r"^drift_seeds: seed 20 is held out"):
         Screen(drift_seeds=(20,))

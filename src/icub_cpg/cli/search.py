@@ -19,13 +19,16 @@ draws of randomized physics (--physics-seeds) from runs.seeds.TUNING_PHYSICS_SEE
 with the first K2 start seeds (--seeds) of runs.seeds.TUNING_SEEDS, DURATION s on the flat
 floor; held-out seeds are never used.  Probes on nominal physics, each on the first K tuning
 start seeds, are added on request: --drift-seeds K (DURATION s with the heading hold off),
---slope-seeds K (20 s up an 8 deg slope), --stance-probe (20 s at stance 0.8 and 1.2 s).  Its
+--slope-seeds K (20 s up an 8 deg slope), --stance-probe (20 s at stance 0.8 and 1.2 s),
+--open-loop-probe (the drift crawls again without touch feedback).  Its
 objective (runs.search.objective, higher is better): per run 0 if it fell, else
-min(speed/0.1 m/s, 1.2) - min(|heading change|/30 deg, 2) - 2 x (worse diagonal gap - 0.1
+min(speed/0.1 m/s, 1.2) - min(|heading change|/30 deg, 2) - 4 x (worse diagonal gap - 0.1
 cycle, if positive); averaged over the randomized runs, minus the share of all runs that fell,
 minus 0.5 x the slowest surviving run's shortfall below 0.08 m/s as a share of it, minus 0.25
 x the share whose hands do not lead; the probes cost up to 0.5 each: drift above 10 deg/min,
-slope runs scoring below 1, a stance-1.2 s speed above 0.8 of the stance-0.8 s one.
+slope runs scoring below 1, a stance-1.2 s speed above 0.8 of the stance-0.8 s one, a
+touch-measured stance at 1.2 s below 1.25 times that at 0.8 s, feedback crawls 20 % shorter
+than open-loop ones.
 Every candidate is appended to --out as one JSON line when its round ends (an interrupted
 search keeps its finished rounds).  The same options give the same candidates and scores.
 --write puts the best candidate into the package's data files (crawl_params.yaml,
@@ -53,8 +56,11 @@ def cmd_search(args: argparse.Namespace) -> dict[str, Any]:
                 raise UsageError(f"--write: the package's {path} is not writable")
     if args.scheduler:
         _reach(args.scheduler)
+    if args.open_loop_probe and not args.drift_seeds:
+        raise UsageError("--open-loop-probe: compares with the drift probe; give --drift-seeds "
+                         "K (1 or more)")  # fmt: skip
     screen = Screen.first(args.physics_seeds, args.seeds, args.duration, args.drift_seeds,
-                          args.slope_seeds, args.stance_probe)  # fmt: skip
+                          args.slope_seeds, args.stance_probe, args.open_loop_probe)  # fmt: skip
     print(f"searching {args.rounds} round(s) of {args.candidates} candidate(s), "
           f"{len(screen)} run(s) each; candidates go to {out}",
           file=sys.stderr)  # fmt: skip
@@ -124,7 +130,10 @@ def register(sub: argparse._SubParsersAction) -> None:
                         f"seeds), 0 to {len(TUNING_SEEDS)} (default 0)")  # fmt: skip
     p.add_argument("--stance-probe", action="store_true",
                    help="probe: 20 s crawls at stance 0.8 s and 1.2 s (speed should fall with "
-                        "stance)")  # fmt: skip
+                        "stance, and the touch-measured stance rise)")  # fmt: skip
+    p.add_argument("--open-loop-probe", action="store_true",
+                   help="probe: the --drift-seeds crawls again without touch feedback (the "
+                        "feedback should go at least as far; needs --drift-seeds)")  # fmt: skip
     p.add_argument("--out", required=True, metavar="FILE.jsonl",
                    help="JSON-lines file the candidates are appended to (required)")  # fmt: skip
     p.add_argument("--write", action="store_true",

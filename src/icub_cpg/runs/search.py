@@ -183,6 +183,7 @@ class Screen:
     drift_seeds: tuple[int, ...] = ()
     slope_seeds: tuple[int, ...] = ()
     stance_probe: bool = False
+    open_loop_probe: bool = False
 
     def __post_init__(self) -> None:
         set_ = object.__setattr__
@@ -198,18 +199,22 @@ class Screen:
         d = self.duration
         if isinstance(d, bool) or not isinstance(d, int | float) or not 0 < d <= 3600:
             raise ValueError(f"duration: expected more than 0 to 3600 s, got {d!r}")
-        if not isinstance(self.stance_probe, bool):
-            raise ValueError(f"stance_probe: expected True or False, got {self.stance_probe!r}")
+        for name in ("stance_probe", "open_loop_probe"):
+            if not isinstance(getattr(self, name), bool):
+                raise ValueError(f"{name}: expected True or False, got {getattr(self, name)!r}")
+        if self.open_loop_probe and not self.drift_seeds:
+            raise ValueError("open_loop_probe: compares with the drift probe; it needs "
+                             "drift_seeds")  # fmt: skip
 
     @classmethod
     def first(
         cls, physics_seeds: int, seeds: int, duration: float, drift_seeds: int = 0,
-        slope_seeds: int = 0, stance_probe: bool = False,
+        slope_seeds: int = 0, stance_probe: bool = False, open_loop_probe: bool = False,
     ) -> Screen:  # fmt: skip
         """The first ``physics_seeds`` tuning draws, each with the first ``seeds`` tuning
         start seeds, and the probes on the first ``drift_seeds`` and ``slope_seeds`` tuning
         start seeds (what ``icub-cpg search --physics-seeds K --seeds K --drift-seeds K
-        --slope-seeds K [--stance-probe]`` uses)."""
+        --slope-seeds K [--stance-probe] [--open-loop-probe]`` uses)."""
         for name, k, pool, lo in (("physics_seeds", physics_seeds, TUNING_PHYSICS_SEEDS, 1),
                                   ("seeds", seeds, TUNING_SEEDS, 1),
                                   ("drift_seeds", drift_seeds, TUNING_SEEDS, 0),
@@ -218,17 +223,19 @@ class Screen:
                 raise ValueError(f"{name}: expected {lo} to {len(pool)}, got {k!r}")
         return cls(TUNING_PHYSICS_SEEDS[:physics_seeds], TUNING_SEEDS[:seeds], duration,
                    TUNING_SEEDS[:drift_seeds], TUNING_SEEDS[:slope_seeds],
-                   stance_probe)  # fmt: skip
+                   stance_probe, open_loop_probe)  # fmt: skip
 
     def __len__(self) -> int:
         return len(self.kinds())
 
     def kinds(self) -> list[str]:
         """What each run of :meth:`jobs` is, in its order: ``random``, ``drift``, ``slope``,
-        ``stance``."""
+        ``stance``, ``openloop``."""
+        stance = len(PROBE_STANCES) if self.stance_probe else 0
+        open_loop = len(self.drift_seeds) if self.open_loop_probe else 0
         return (["random"] * (len(self.physics_seeds) * len(self.seeds))
                 + ["drift"] * len(self.drift_seeds) + ["slope"] * len(self.slope_seeds)
-                + ["stance"] * (len(PROBE_STANCES) if self.stance_probe else 0))  # fmt: skip
+                + ["stance"] * stance + ["openloop"] * open_loop)  # fmt: skip
 
     def jobs(self, point: Point) -> list[CrawlJob]:
         """The crawls of one candidate: draw by draw, start seed by start seed, then the
@@ -247,13 +254,17 @@ class Screen:
             out += [CrawlJob({**params, "stance_s": st, "ramp_s": PROBE_RAMP_S},
                              seed=TUNING_SEEDS[0], duration=PROBE_DURATION_S, posture=posture)
                     for st in PROBE_STANCES]  # fmt: skip
+        if self.open_loop_probe:  # the drift probe's crawls without Eq 16
+            out += [CrawlJob({**params, "heading_gain": 0.0, "feedback": False}, seed=s,
+                             duration=float(self.duration), posture=posture)
+                    for s in self.drift_seeds]  # fmt: skip
         return out
 
     def cli_args(self) -> list[str] | None:
         """This screen as ``icub-cpg search`` options, or None when they cannot say it."""
         first = Screen.first(len(self.physics_seeds), len(self.seeds), self.duration,
                              len(self.drift_seeds), len(self.slope_seeds),
-                             self.stance_probe)  # fmt: skip
+                             self.stance_probe, self.open_loop_probe)  # fmt: skip
         if self != first:
             return None
         args = ["--physics-seeds", str(len(self.physics_seeds)), "--seeds", str(len(self.seeds)),
@@ -264,6 +275,8 @@ class Screen:
             args += ["--slope-seeds", str(len(self.slope_seeds))]
         if self.stance_probe:
             args.append("--stance-probe")
+        if self.open_loop_probe:
+            args.append("--open-loop-probe")
         return args
 
     def describe(self) -> str:
@@ -282,6 +295,8 @@ class Screen:
         if self.stance_probe:
             probes.append(f"stance {' and '.join(f'{s:g}' for s in PROBE_STANCES)} s, start "
                           f"seed {TUNING_SEEDS[0]}, {PROBE_DURATION_S:g} s")  # fmt: skip
+        if self.open_loop_probe:
+            probes.append("the heading-hold-off crawls again without touch feedback")
         if probes:
             text += "; probes on nominal physics: " + "; ".join(probes)
         return text
@@ -305,8 +320,9 @@ HEADING_CAP = 2.0
 """... and at most this much: one draw that spins does not outweigh every other run."""
 DIAGONAL_TOLERANCE = 0.1
 """Diagonal pairs this far apart (cycles) or less cost nothing ..."""
-DIAGONAL_WEIGHT = 2.0
-"""... beyond it a run loses this much per cycle of its worse diagonal pair."""
+DIAGONAL_WEIGHT = 4.0
+"""... beyond it a run loses this much per cycle of its worse diagonal pair (2 until
+2026-12-17: that search settled on diagonals 0.2 cycle apart, paying 0.2 a run)."""
 UNKNOWN_GAP = 0.5
 """A diagonal gap that could not be measured (None) counts as this many cycles."""
 FALL_WEIGHT = 1.0
@@ -355,6 +371,28 @@ lift before their diagonal knees (``hands_lead_s`` None or <= 0).  Runs without 
 from before the probes) are not charged."""
 
 
+MEASURED_STANCE_RATIO = 1.25
+"""The stance probe's touch-measured stance (mean over the limbs) at the longest stance over
+that at the shortest should be at least this (commanded: 1.5; the legs' stance, 0.65 -> 0.82 s,
+made 1.26 with the defaults of 2026-12-17) ..."""
+MEASURED_STANCE_WEIGHT = 0.5
+"""... a candidate loses this times the shortfall as a share of (MEASURED_STANCE_RATIO - 1),
+at most this much (a measured stance no longer at the longer command costs it all; so does a
+probe that fell or has no measured stance)."""
+OPEN_LOOP_SHORTFALL = 0.2
+"""With the open-loop probe, the feedback crawls (the drift probe) should go at least as far
+as the same crawls without touch feedback; a candidate whose feedback crawls fall this share
+short (or more) ..."""
+OPEN_LOOP_WEIGHT = 0.5
+"""... loses this much, and proportionally less for a smaller shortfall.  A fallen crawl counts
+as no distance."""
+
+
+def _distance(run: Mapping[str, Any]) -> float:
+    d = run.get("distance_m")
+    return 0.0 if run["fell"] or d is None else max(0.0, float(d))
+
+
 def _share_over(value: float, target: float) -> float:
     return min(1.0, max(0.0, value - target) / target)
 
@@ -370,7 +408,7 @@ def objective(runs: Sequence[Mapping[str, Any]]) -> tuple[float, dict[str, Any]]
         - min(|heading| / HEADING_SCALE_DEG, HEADING_CAP)
         - DIAGONAL_WEIGHT * max(0, worst diagonal gap - DIAGONAL_TOLERANCE)
 
-    (0.1 m/s, 1.2, 30 deg, at most 2, 2 per cycle beyond 0.1 cycle; a gap not measured counts as
+    (0.1 m/s, 1.2, 30 deg, at most 2, 4 per cycle beyond 0.1 cycle; a gap not measured counts as
     UNKNOWN_GAP = 0.5, a speed not measured as 0, a heading not measured as 30 deg).  The
     candidate's objective is, over its ``random`` runs,
 
@@ -385,13 +423,19 @@ def objective(runs: Sequence[Mapping[str, Any]]) -> tuple[float, dict[str, Any]]
       per minute of the surviving runs over DRIFT_TARGET_DEG_PER_MIN, as a share of it);
     * ``slope``: SLOPE_WEIGHT x max(0, 1 - the slope runs' mean run score);
     * ``stance`` (the shortest stance first): STANCE_WEIGHT x min(1, max(0, speed ratio
-      longest/shortest - STANCE_RATIO) / (1 - STANCE_RATIO)), all of it if either fell.
+      longest/shortest - STANCE_RATIO) / (1 - STANCE_RATIO)), all of it if either fell; and
+      MEASURED_STANCE_WEIGHT x min(1, max(0, MEASURED_STANCE_RATIO - ratio of the
+      touch-measured mean stance (``stance_mean_s``) longest/shortest) /
+      (MEASURED_STANCE_RATIO - 1)), all of it if either fell or has none;
+    * ``openloop`` (the ``drift`` crawls without feedback): OPEN_LOOP_WEIGHT x min(1, max(0,
+      1 - drift distance / open-loop distance) / OPEN_LOOP_SHORTFALL), fallen crawls as 0 m.
 
     The terms: ``run_score`` (the mean), ``fall_fraction``, ``fall_cost``, ``slowest_mps``
     (None when every run fell), ``slow_cost``, ``hands_cost``, ``drift_deg_per_min`` and
     ``stance_ratio`` (None without the probe or a survivor), ``drift_cost``, ``slope_cost``,
-    ``stance_cost``; the objective is ``run_score`` less every cost.  No ``random`` runs:
-    ValueError naming ``runs``."""
+    ``stance_cost``, ``measured_stance_ratio`` and ``open_loop_ratio`` (None without their
+    probe or a measure), ``measured_stance_cost``, ``open_loop_cost``; the objective is
+    ``run_score`` less every cost.  No ``random`` runs: ValueError naming ``runs``."""
     by: dict[str, list[Mapping[str, Any]]] = {}
     for r in runs:
         by.setdefault(str(r.get("kind", "random")), []).append(r)
@@ -432,12 +476,36 @@ def objective(runs: Sequence[Mapping[str, Any]]) -> tuple[float, dict[str, Any]]
         else:
             ratio = v1 / v0
             stance = STANCE_WEIGHT * min(1.0, max(0.0, ratio - STANCE_RATIO) / (1 - STANCE_RATIO))
+    measured, measured_cost = None, 0.0
+    if probe:
+        m0, m1 = (None if r["fell"] or r.get("stance_mean_s") is None
+                  else float(r["stance_mean_s"]) for r in (probe[0], probe[-1]))  # fmt: skip
+        if m0 is None or m1 is None or m0 <= 0.0:
+            measured_cost = MEASURED_STANCE_WEIGHT
+        else:
+            measured = m1 / m0
+            measured_cost = MEASURED_STANCE_WEIGHT * min(
+                1.0, max(0.0, MEASURED_STANCE_RATIO - measured) / (MEASURED_STANCE_RATIO - 1.0)
+            )
+    open_loop, open_loop_cost = None, 0.0
+    ol_runs = by.get("openloop", [])
+    if ol_runs:
+        d_ol = sum(_distance(r) for r in ol_runs)
+        d_fb = sum(_distance(r) for r in by.get("drift", []))
+        if d_ol > 0.0:
+            open_loop = d_fb / d_ol
+            open_loop_cost = OPEN_LOOP_WEIGHT * min(
+                1.0, max(0.0, 1.0 - open_loop) / OPEN_LOOP_SHORTFALL
+            )
     fall_cost = FALL_WEIGHT * falls
     terms = {"run_score": mean, "fall_fraction": falls, "fall_cost": fall_cost,
              "slowest_mps": slowest, "slow_cost": slow, "hands_cost": hands,
              "drift_deg_per_min": drift_rate, "drift_cost": drift, "slope_cost": slope,
-             "stance_ratio": ratio, "stance_cost": stance}  # fmt: skip
-    return mean - fall_cost - slow - hands - drift - slope - stance, terms
+             "stance_ratio": ratio, "stance_cost": stance, "measured_stance_ratio": measured,
+             "measured_stance_cost": measured_cost, "open_loop_ratio": open_loop,
+             "open_loop_cost": open_loop_cost}  # fmt: skip
+    costs = fall_cost + slow + hands + drift + slope + stance + measured_cost + open_loop_cost
+    return mean - costs, terms
 
 
 RUN_KEYS = (
@@ -450,7 +518,8 @@ RUN_KEYS = (
     "duration_s",
     "hands_lead_s",
 )
-"""The summary keys each run keeps in the output file (with its ``diagonals``)."""
+"""The summary keys each run keeps in the output file (with its ``diagonals`` and
+``stance_mean_s``, the mean of its limbs' touch-measured stance durations, s)."""
 
 
 def search_job(job: CrawlJob) -> dict[str, Any]:
@@ -470,6 +539,8 @@ def run_record(result: Mapping[str, Any], kind: str = "random") -> dict[str, Any
     :data:`RUN_KEYS` and ``diagonals`` (and ``error`` when the run could not start)."""
     out: dict[str, Any] = {"kind": kind, **{k: result.get(k) for k in RUN_KEYS}}
     out["diagonals"] = diagonal_gaps(result.get("phase") or {})
+    stances = [float(v) for v in (result.get("stance_s") or {}).values() if v is not None]
+    out["stance_mean_s"] = sum(stances) / len(stances) if stances else None
     if "error" in result:
         out["error"] = result["error"]
     return out
@@ -633,6 +704,14 @@ def _probe_text(t: Mapping[str, Any]) -> str:
     if t.get("stance_ratio") is not None or t.get("stance_cost"):
         ratio = "none" if t.get("stance_ratio") is None else f"{t['stance_ratio']:.2f}"
         parts.append(f"stance probe speed ratio {ratio} (cost {t['stance_cost']:.3f})")
+    if t.get("measured_stance_ratio") is not None or t.get("measured_stance_cost"):
+        m = t.get("measured_stance_ratio")
+        parts.append(f"measured stance ratio {'none' if m is None else f'{m:.2f}'} (cost "
+                     f"{t['measured_stance_cost']:.3f})")  # fmt: skip
+    if t.get("open_loop_ratio") is not None or t.get("open_loop_cost"):
+        o = t.get("open_loop_ratio")
+        parts.append(f"feedback/open-loop distance {'none' if o is None else f'{o:.2f}'} "
+                     f"(cost {t['open_loop_cost']:.3f})")  # fmt: skip
     return "".join(", " + p for p in parts)
 
 
