@@ -84,6 +84,14 @@ def _fmt(v: object, digits: int = 3) -> str:
     return str(v)
 
 
+def arrive_time(r: dict[str, Any]) -> float:
+    """When the crawl had stopped within reach (s): the reach phase's start, else the end."""
+    for p in r["phases"]:
+        if p["name"] == "reach" and p["start_s"] is not None:
+            return float(p["start_s"])
+    return float(r["time_s"])
+
+
 def summarize(rows: list[dict[str, Any]], label: str) -> dict[str, Any]:
     """Counts and medians of the rows with ``label``."""
     rs = [r for r in rows if r["label"] == label]
@@ -94,13 +102,15 @@ def summarize(rows: list[dict[str, Any]], label: str) -> dict[str, Any]:
         "on_line": sum(r["on_line"] for r in rs),
         "arrived": len(arrived),
         "success": sum(r["success"] for r in rs),
+        "reached": sum(r["reached"] for r in rs),
+        "final_distance_median_m": _median([r["final_distance_m"] for r in arrived]),
         "no_collision": sum(r["collisions"] == 0 for r in rs),
         "fell": sum(r["fell"] for r in rs),
         "map_error_median_m": _median(
             [r["map_error_m"] for r in rs if r["map_error_m"] is not None]
         ),
-        "time_to_arrive_median_s": _median([r["time_s"] for r in arrived]),
-        "time_to_arrive_max_s": max((r["time_s"] for r in arrived), default=None),
+        "time_to_arrive_median_s": _median([arrive_time(r) for r in arrived]),
+        "time_to_arrive_max_s": max((arrive_time(r) for r in arrived), default=None),
         "realtime_median": _median([r["realtime_factor"] for r in rs]),
         "toy_contact_runs": sum(r["toy_contacts"] > 0 for r in rs),
     }
@@ -122,8 +132,9 @@ def write(rows: list[dict[str, Any]], n: int) -> None:
         f"1000-{999 + n}.  The example layouts: start seeds {START_SEED0}-{START_SEED0 + 2}.",
         "",
         "Every run starts sitting: the side-sit transition onto all fours is its first phase.  "
-        "`success` needs the reach and the sitting down, which are not wired in yet (those "
-        "phases are reported not run), so it is false everywhere; `arrived`: the robot got onto "
+        "`success` needs the reach (tried after the stop: `reached`) and the sitting down after "
+        "it; palm to toy: `final_distance_m` (the nearer hand's body to the toy's box, from "
+        "the physics) of the runs that arrived; `arrived`: the robot got onto "
         "all fours, the crawl stopped, not fallen, with the toy's footprint within 0.25 m of a "
         "shoulder and ahead of it (from the physics).  Collisions: robot-obstacle contact "
         "events from the physics; toy contacts (the hands touching the toy) are counted apart. "
@@ -131,13 +142,15 @@ def write(rows: list[dict[str, Any]], n: int) -> None:
         "then the median over runs.  Realtime: simulated s per wall s, vision on, two runs at "
         "once on the 2 cores (shared with other work).",
         "",
-        "| runs | n | obstacle on the line | arrived | no collision | fell | map error (m) "
-        "| time to arrive, median / max (s) | realtime | toy touched |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        "| runs | n | obstacle on the line | arrived | reached | success | palm to toy, median "
+        "(m) | no collision | fell | map error (m) | time to arrive, median / max (s) | "
+        "realtime | toy touched |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for s in sums:
         lines.append(
             f"| {s['label']} | {s['runs']} | {s['on_line']} | {s['arrived']} | "
+            f"{s['reached']} | {s['success']} | {_fmt(s['final_distance_median_m'])} | "
             f"{s['no_collision']} | {s['fell']} | {_fmt(s['map_error_median_m'])} | "
             f"{_fmt(s['time_to_arrive_median_s'])} / {_fmt(s['time_to_arrive_max_s'])} | "
             f"{_fmt(s['realtime_median'])} | {s['toy_contact_runs']} |"

@@ -67,9 +67,9 @@ def test_a_failing_phase_ends_the_run_with_its_reason() -> None:
 def test_the_scenario_lists_every_phase_and_fakes_none() -> None:
     _, phases = navigation_phases({})
     assert tuple(n for n, _ in phases) == PHASES
-    assert {n for n, p in phases if p is None} == {"reach", "sit"}
+    assert all(p is not None for _, p in phases)
     _, phases = navigation_phases({}, start="all_fours")
-    assert {n for n, p in phases if p is None} == {"sit_to_all_fours", "reach", "sit"}
+    assert {n for n, p in phases if p is None} == {"sit_to_all_fours"}
     with pytest.raises(ValueError, match=r"^start:"):
         navigation_phases({}, start="standing")
 

@@ -81,7 +81,7 @@ def test_an_obstacle_in_the_way_is_not_hit_and_the_result_is_strict() -> None:
     run = run_scenario(parse_layout(ON_LINE), seed=22, duration=14.0, start="all_fours")
     r = run.result
     assert r["collisions"] == 0 and not r["fell"]
-    assert r["success"] is False and r["reached"] is False  # no reach, no sitting yet
+    assert r["success"] is False and r["reached"] is False  # stopped mid-crawl (14 s)
     names = [p["name"] for p in r["phases"]]
     assert names == ["sit_to_all_fours", "look", "crawl", "stop", "reach", "sit"]
     assert r["phases"][0]["status"] == "not_run" and r["phases"][4]["status"] == "not_run"
@@ -110,8 +110,11 @@ def test_from_sitting_onto_all_fours_then_crawling_to_the_toy() -> None:
     run = run_scenario(load_layout(EXAMPLES / "issue.yaml"), seed=21)
     r = run.result
     status = {p["name"]: p["status"] for p in r["phases"]}
+    # the reach is tried and falls short (behaviors.scenario.ReachToy: the hand comes down on
+    # the toy's top on its edge, the palm 6-7 cm above the point), so the sit is not run
     assert status == {"sit_to_all_fours": "done", "look": "done", "crawl": "done",
-                      "stop": "done", "reach": "not_run", "sit": "not_run"}  # fmt: skip
+                      "stop": "done", "reach": "failed", "sit": "not_run"}  # fmt: skip
+    assert r["failure"].startswith("reach: the palm not within 2 cm")
     assert r["arrived"] is True and not r["fell"] and r["collisions"] == 0
     assert r["phases"][1]["start_s"] < 8.0  # on all fours within 8 s
-    assert r["success"] is False  # no reach, no sitting down yet
+    assert r["success"] is False and r["reached"] is False

@@ -37,3 +37,22 @@ def test_sole_presses_pedal(robot: SimRobot) -> None:
     target = k.point(q0, "bass") - np.array([0.0, 0.0, 0.03])
     q = k.solve("sole_right", target, q0, LIMB_DOFS["right_leg"])
     assert np.linalg.norm(k.point(q, "sole_right") - target) < 1e-3
+
+
+def test_a_frozen_joint_at_its_limit_neither_blocks_the_solve_nor_moves() -> None:
+    # the neck pitched up to 0.01 rad from its limit (the scenario's gaze) while an arm
+    # reaches: inside mink's limit margin, a frozen joint made the QP infeasible
+    robot = SimRobot(noise=0.0)
+    k = robot.kinematics
+    q0 = robot.read().q.copy()
+    names = list(robot.joint_names)
+    i = names.index("neck_pitch")
+    q0[i] = robot.joint_limits[i, 1] - 0.01
+    joints = LIMB_DOFS["left_arm"]
+    palm = k.point(q0, "l_hand")
+    target = palm + np.array([0.03, 0.0, 0.03])
+    q = k.solve("l_hand", target, q0, joints)
+    assert np.linalg.norm(k.point(q, "l_hand") - target) < 1e-3
+    assert q[i] == q0[i]  # given back as it was
+    moved = np.flatnonzero(np.abs(q - q0) > 1e-9)
+    assert set(np.asarray(names)[moved]) <= set(joints)

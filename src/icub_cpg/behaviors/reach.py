@@ -405,6 +405,11 @@ class Reach:
         st = self.mp.state
         return float(np.max(np.abs(st["y"] - self._goal))) < SETTLED_RAD
 
+    def palm(self, reading: Reading) -> np.ndarray:
+        """The reaching palm (m, start frame) as the robot measures it: the joint readings
+        through the kinematics, and the base pose."""
+        return self._palm_now(reading)
+
     def _palm_now(self, reading: Reading) -> np.ndarray:
         """The palm from the readings (joint angles, base pose), start frame."""
         stance = find(self._kin, StanceKinematics)

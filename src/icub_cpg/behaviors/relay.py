@@ -20,7 +20,18 @@ from icub_cpg.behaviors.crawl_dofs import PITCH, PITCH_SLICE
 from icub_cpg.behaviors.loop import Behavior
 from icub_cpg.robot.protocol import Reading, Robot
 
-__all__ = ["CrawlStop", "Relay", "Stage"]
+__all__ = ["REST_RAD", "REST_RADPS", "STOP_MU", "STOP_TIMEOUT_S", "CrawlStop", "Relay", "Stage"]
+
+REST_RAD = 0.02
+"""A stopped crawl's rhythms count as off when every offset ``|x - y|`` is below this (rad)..."""
+REST_RADPS = 0.5
+"""... and no joint moves faster than this (rad/s)."""
+STOP_MU = -0.04
+"""``mu`` (rad^2) below the couplings' hold a stopped crawl's rhythms are switched off with
+(:class:`CrawlStop`): their offsets then decay at the rate ``a (|mu| + r^2)``, a few per
+second, instead of within two ticks (``MU_OFF``)."""
+STOP_TIMEOUT_S = 5.0
+"""Longest wait (s) for a stopped crawl to come to rest before handing over anyway."""
 
 
 @dataclass
@@ -94,8 +105,8 @@ class CrawlStop:
     (The crawler's own switch-off value, ``MU_OFF = -1``, would pull ``x`` onto ``y`` within two
     control ticks at the crawl's Hopf rate: a jump in the targets.)"""
 
-    def __init__(self, crawler: Crawler, rest_rad: float, rest_radps: float,
-                 mu_off: float) -> None:  # fmt: skip
+    def __init__(self, crawler: Crawler, rest_rad: float = REST_RAD,
+                 rest_radps: float = REST_RADPS, mu_off: float = STOP_MU) -> None:  # fmt: skip
         if not mu_off < 0.0:
             raise ValueError(f"mu_off: expected a negative value (rad^2), got {mu_off!r}")
         self.crawler = crawler

@@ -4,9 +4,9 @@ around the obstacles the eyes see -> stop within reach -> reach -> sit.
 :class:`Sequencer` runs a list of phases, one after the other; each phase is a behaviour that
 also says when it is over (:class:`Phase`: ``outcome()`` -> None while it runs, ``"done"``, or
 ``"failed: why"``).  A failing phase ends the run with its reason.  A phase given as None is
-one this code cannot do yet (the reach, and so the sit-down after it): it is recorded as not
-run, never as done, and the sequence goes on with the next phase that can run.  The start on
-all fours skips the first phase the same way (the robot is then placed on all fours).  Each
+not run (the start on all fours leaves out the transition onto all fours that way: the robot
+is then placed on all fours); it is recorded as not run, never as done, and the sequence goes
+on with the next phase.  Each
 phase starts from the joint targets the previous one sent last (its ``start`` gets the reading
 with ``q`` replaced by them), so no target jumps at a hand-over.
 
@@ -29,6 +29,8 @@ import numpy as np
 
 from icub_cpg.behaviors.crawl import Crawler, CrawlParams, heading
 from icub_cpg.behaviors.posture import PostureHold
+from icub_cpg.behaviors.reach import REACH_TOL, Reach, start_frame, to_start
+from icub_cpg.behaviors.relay import STOP_TIMEOUT_S, CrawlStop
 from icub_cpg.behaviors.steer import HEADING_GAIN, FieldPlanner, Peak, turn_input
 from icub_cpg.behaviors.transition import PostureTransition
 from icub_cpg.perception.markers import camera_pose
@@ -48,6 +50,7 @@ __all__ = [
     "Navigation",
     "Phase",
     "PhaseRecord",
+    "ReachToy",
     "Sequencer",
     "StopCrawl",
     "TransitionPhase",
@@ -90,8 +93,24 @@ CRAWL_TIMEOUT_S = 110.0
 SEARCH_M = 3.5
 """Until the toy is seen the crawl heads for a point this far (m) straight ahead of its start
 (round the obstacles seen); getting that far without seeing the toy fails the crawl."""
-STOP_S = 2.0
-"""Time (s) the stop phase lets the rhythms die out with the step amplitude at 0."""
+REACH_TOP_MAX_M = 0.3
+"""A toy at most this tall (m) is touched on its top (the shoulders are ~0.43 m up on all
+fours; the default toy is 0.25 m tall) ..."""
+REACH_INSET_M = 0.04
+"""... this far (m) inside its near edge; ..."""
+REACH_Z = 0.15
+"""... a taller one on its near side at this height (m; the palm then has to face the side)."""
+REACH_VIA_BACK_M = 0.05
+"""On the way to a toy's top the palm first goes this far (m) in front of its near edge ..."""
+REACH_VIA_UP_M = 0.06
+"""... and this far above its top (m), until within :data:`REACH_VIA_TOL_M` (m) of there: the
+straight way from the floor to the top ran the hand into the toy's side (issue layout, seed
+21)."""
+REACH_VIA_TOL_M = 0.03
+REACH_HOLD_S = 0.3
+"""The palm must stay within ``REACH_TOL`` of the point this long (s) for the reach to count."""
+REACH_TIMEOUT_S = 6.0
+"""The reach phase fails after this long (s): lifting the hand and touching take ~2-3 s."""
 ODOMETRY_SPEED = 0.19
 """Forward speed (m/s) dead reckoning assumes while crawling (the crawl's measured speed)."""
 SHOULDERS = ("l_shoulder_1", "r_shoulder_1")
@@ -313,6 +332,16 @@ class Navigation:
         return [Peak((float(t.xy[0]), float(t.xy[1])), self.catalogue[t.marker_id].half_width)
                 for t in self.map.obstacles()]  # fmt: skip
 
+    def yaw_to_target(self, reading: Reading) -> float | None:
+        """The neck yaw (rad) that faces the mapped toy from the steered point (None: no toy
+        on the map)."""
+        tr = self.map.target()
+        if tr is None:
+            return None
+        p, psi = self.point(reading)
+        d = tr.xy - p
+        return _wrap(math.atan2(d[1], d[0]) - psi)
+
     def gaze(self, targets: np.ndarray, reading: Reading, yaw: float) -> np.ndarray:
         """``targets`` with the neck pitched up (:data:`NECK_PITCH`), level, at ``yaw`` (rad)."""
         out = np.array(targets, dtype=float)
@@ -466,10 +495,14 @@ def _wrap(a: float) -> float:
 
 
 class StopCrawl:
-    """Switch the rhythms off (step amplitude 0, no turn) and let them die out (:data:`STOP_S`)."""
+    """Switch the rhythms off the seed's way (:class:`~icub_cpg.behaviors.relay.CrawlStop`:
+    ``mu`` below zero, the offsets decaying through the primitives onto the all-fours goals),
+    looking at the toy; done once the body is still (``CrawlStop.still``) or after
+    :data:`~icub_cpg.behaviors.relay.STOP_TIMEOUT_S`."""
 
     def __init__(self, nav: Navigation) -> None:
         self.nav = nav
+        self.stop: CrawlStop | None = None
         self._t0 = 0.0
         self._t = 0.0
         self._yaw = 0.0
@@ -478,25 +511,141 @@ class StopCrawl:
         crawler = self.nav.crawler
         if crawler is None:
             raise RuntimeError("StopCrawl: no crawl to stop")
-        crawler.set_params(crawler.with_changes(step_amplitude=0.0, turn=0.0))
+        self.stop = CrawlStop(crawler)
+        self.stop.start(robot, reading)
         self._t0 = self._t = reading.time
 
     def update(self, reading: Reading) -> np.ndarray:
         self._t = reading.time
         nav = self.nav
-        assert nav.crawler is not None
+        assert self.stop is not None
         nav.see(reading)
-        if self._t - self._t0 > 0.5 * STOP_S:
+        targets = self.stop.update(reading)
+        if self.stop.still:
             nav.crawling = False
-        tr = nav.map.target()
-        if tr is not None:
-            p, psi = nav.point(reading)
-            d = tr.xy - p
-            self._yaw = (math.atan2(d[1], d[0]) - psi + math.pi) % (2 * math.pi) - math.pi
-        return nav.gaze(nav.crawler.update(reading), reading, self._yaw)
+        yaw = nav.yaw_to_target(reading)
+        self._yaw = self._yaw if yaw is None else yaw
+        return nav.gaze(targets, reading, self._yaw)
 
     def outcome(self) -> str | None:
-        return "done" if self._t - self._t0 >= STOP_S else None
+        assert self.stop is not None or self._t == self._t0
+        if self.stop is not None and self.stop.still:
+            return "done"
+        return "done" if self._t - self._t0 >= STOP_TIMEOUT_S else None
+
+
+class ReachToy:
+    """Reach the mapped toy (:class:`~icub_cpg.behaviors.reach.Reach` on all fours) with the
+    hand whose shoulder is nearer it, the toy taken as a cylinder of its catalogued half-width
+    round its mapped centre: a toy no taller than :data:`REACH_TOP_MAX_M` is touched on its
+    top, :data:`REACH_INSET_M` inside the edge nearest that shoulder, by way of a point above
+    and in front of that edge (:data:`REACH_VIA_BACK_M`, :data:`REACH_VIA_UP_M`); a taller one
+    (or one of unknown height) on that side at :data:`REACH_Z`.  The point follows the map (a
+    toy that moves is followed).  Done once the palm (measured: joint readings through the
+    kinematics, and the base pose) has been within :data:`~icub_cpg.behaviors.reach.REACH_TOL`
+    of that point for :data:`REACH_HOLD_S`; failed when the IK finds the point out of the arm's
+    reach, the toy leaves the map, or after :data:`REACH_TIMEOUT_S`.
+
+    Measured (issue layout, start seed 21, from all fours): the hand comes down on the toy's
+    top on its edge, the wrist bent 0.4 rad off its goal, and the palm stays 6-7 cm above the
+    point: the reach fails.  The IK places the palm's point only, not which way it faces; asked
+    for a palm facing down too (``mink.AxisAlignTask``), the point 0.25-0.31 m up was out of
+    the arm's reach, and so was the side of the toy with the palm facing it."""
+
+    def __init__(self, nav: Navigation) -> None:
+        self.nav = nav
+        self.reach: Reach | None = None
+        self.frame: tuple[np.ndarray, np.ndarray] | None = None
+        self._out: str | None = None
+        self._t0 = 0.0
+        self._near_since: float | None = None
+        self._top = False
+        self._via = False
+        self._side = 0  # the reaching shoulder: 0 left, 1 right (SHOULDERS)
+        self.over = False
+        """The palm has passed the via point above the toy's near edge (a low toy only)."""
+        self.error_log: list[tuple[float, float]] = []
+        """(t s, palm-to-aim distance m, as the robot measures it) every tick."""
+
+    def _aim(self, reading: Reading) -> np.ndarray | None:
+        """The point to touch (start frame of the reach), or None without a mapped toy; while
+        :attr:`over` is False, the via point above the near edge first."""
+        nav = self.nav
+        tr = nav.map.target()
+        if tr is None or self.frame is None:
+            return None
+        d = tr.xy - nav.shoulders(reading)[self._side]
+        n = float(np.linalg.norm(d))
+        u = d / n if n > 1e-9 else np.zeros(2)
+        info = nav.catalogue[tr.marker_id]
+        top = info.height is not None and info.height <= REACH_TOP_MAX_M
+        if not top:
+            xy = tr.xy - info.half_width * u
+            return to_start(self.frame, np.array([xy[0], xy[1], REACH_Z]))
+        assert info.height is not None
+        if not self.over:  # above the near edge, clear of it: the hand does not catch on it
+            xy = tr.xy - (info.half_width + REACH_VIA_BACK_M) * u
+            return to_start(self.frame, np.array([xy[0], xy[1], info.height + REACH_VIA_UP_M]))
+        xy = tr.xy - (info.half_width - REACH_INSET_M) * u
+        return to_start(self.frame, np.array([xy[0], xy[1], info.height]))
+
+    def start(self, robot: Robot, reading: Reading) -> None:
+        if reading.base_pos is None or reading.base_quat is None:
+            self._out = "failed: reaching needs the base pose"
+            return
+        self.frame = start_frame(reading.base_pos, reading.base_quat)
+        tr = self.nav.map.target()
+        h = None if tr is None else self.nav.catalogue[tr.marker_id].height
+        self._top = h is not None and h <= REACH_TOP_MAX_M
+        if tr is not None:  # the hand on the toy's side
+            gaps = [float(np.linalg.norm(tr.xy - sh)) for sh in self.nav.shoulders(reading)]
+            self._side = int(np.argmin(gaps))
+        aim = self._aim(reading)
+        if aim is None:
+            self._out = "failed: the toy is not on the map"
+            return
+        self.reach = Reach(aim, hand=("left", "right")[self._side], posture="all_fours")
+        self.reach.start(robot, reading)
+        self._t0 = reading.time
+        if not self.reach.reachable and self.reach.phase != "lift":
+            self._out = "failed: the toy is out of the arm's reach"
+
+    def update(self, reading: Reading) -> np.ndarray:
+        nav = self.nav
+        nav.see(reading)
+        reach = self.reach
+        if reach is None:
+            return np.asarray(reading.q, dtype=float)
+        aim = self._aim(reading)
+        self._via = self._top and not self.over
+        if aim is None:
+            self._out = self._out or "failed: the toy was lost from the map"
+        elif float(np.linalg.norm(aim - reach.target)) > 1e-4:
+            reach.set_target(aim)
+        targets = reach.update(reading)
+        t = reading.time
+        err = float(np.linalg.norm(reach.palm(reading) - reach.target))
+        self.error_log.append((t, err))
+        via = self._via
+        if reach.phase == "touch" and via and err <= REACH_VIA_TOL_M:
+            self.over = True  # from the next tick: down onto the top
+        if reach.phase == "touch" and not via:
+            if not reach.reachable and self._out is None:
+                self._out = "failed: the toy is out of the arm's reach"
+            if err <= REACH_TOL:
+                self._near_since = t if self._near_since is None else self._near_since
+                if t - self._near_since >= REACH_HOLD_S and self._out is None:
+                    self._out = "done"
+            else:
+                self._near_since = None
+        if t - self._t0 > REACH_TIMEOUT_S and self._out is None:
+            self._out = (f"failed: the palm not within {REACH_TOL * 100:g} cm in "
+                         f"{REACH_TIMEOUT_S:g} s")  # fmt: skip
+        yaw = nav.yaw_to_target(reading)
+        return nav.gaze(targets, reading, 0.0 if yaw is None else yaw)
+
+    def outcome(self) -> str | None:
+        return self._out
 
 
 def navigation_phases(
@@ -504,9 +653,9 @@ def navigation_phases(
     params: CrawlParams | None = None,
     start: str = "sitting",
 ) -> tuple[Navigation, list[tuple[str, Phase | None]]]:
-    """The scenario's phases (:data:`PHASES`) with what this code can do: from ``start``
-    (``sitting``: the transition onto all fours first; ``all_fours``: that phase not run), look,
-    crawl and stop; the reach and the sit-down after it are None (not run)."""
+    """The scenario's phases (:data:`PHASES`): from ``start`` (``sitting``: the transition onto
+    all fours first; ``all_fours``: that phase not run), look, crawl, stop, reach the toy and
+    sit down."""
     if start not in ("sitting", "all_fours"):
         raise ValueError(f"start: expected 'sitting' or 'all_fours', got {start!r}")
     nav = Navigation(catalogue)
@@ -516,7 +665,7 @@ def navigation_phases(
         ("look", LookAround(nav)),
         ("crawl", CrawlToTarget(nav, params)),
         ("stop", StopCrawl(nav)),
-        ("reach", None),
-        ("sit", None),
+        ("reach", ReachToy(nav)),
+        ("sit", TransitionPhase("all_fours_to_sitting")),
     ]
     return nav, phases

@@ -49,7 +49,7 @@ def cmd_scenario(args: argparse.Namespace) -> dict[str, Any]:
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``scenario`` command."""
     p = sub.add_parser("scenario", help="from sitting, crawl to the toy around the obstacles "
-                       "it sees (the reach and sit phases are not wired in yet)")  # fmt: skip
+                       "it sees, reach it, sit")  # fmt: skip
     p.add_argument("--layout", metavar="FILE", help="a room layout (YAML, docs/scenario.md)")
     p.add_argument("--random-layout", metavar="SEED", type=integer(0, 2**32 - 1),
                    help="a random room from SEED, 0 to 4294967295: the toy 1.5-3 m away, "

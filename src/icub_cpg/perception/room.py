@@ -62,12 +62,14 @@ class ObjectInfo:
     """What the robot is told about an object it may meet (not where it is).
 
     ``kind``: ``target`` (the toy) or ``obstacle``; ``marker_side``: its plates' side (m);
-    ``half_width``: half the object's footprint side (m)."""
+    ``half_width``: half the object's footprint side (m); ``height``: its height (m; None:
+    not told)."""
 
     marker_id: int
     kind: str
     marker_side: float
     half_width: float
+    height: float | None = None
 
 
 def quat_matrix(q: np.ndarray) -> np.ndarray:

@@ -59,11 +59,11 @@ def room_world(layout: Layout) -> tuple[Flat, list[str]]:
 
 def catalogue(layout: Layout) -> dict[int, ObjectInfo]:
     """What the robot is told of the room's objects: marker id, kind, plate side, half-width
-    (the mean of the footprint's half sides), never their positions."""
-    out = {layout.target.marker_id: ObjectInfo(layout.target.marker_id, "target", MARKER_SIDE,
-                                               sum(layout.target.size[:2]) / 4)}  # fmt: skip
-    for o in layout.obstacles:
-        out[o.marker_id] = ObjectInfo(o.marker_id, "obstacle", MARKER_SIDE, sum(o.size[:2]) / 4)
+    (the mean of the footprint's half sides), height, never their positions."""
+    out = {}
+    for kind, o in (("target", layout.target), *(("obstacle", o) for o in layout.obstacles)):
+        out[o.marker_id] = ObjectInfo(o.marker_id, kind, MARKER_SIDE, sum(o.size[:2]) / 4,
+                                      o.size[2])  # fmt: skip
     return out
 
 
@@ -133,7 +133,7 @@ def run_scenario(
             rising, crawling = TRANSITION_FALL.checker(robot), CRAWL_FALL.checker(robot)
 
             def check(reading: Reading) -> str | None:
-                rule = rising if seq.current == "sit_to_all_fours" else crawling
+                rule = rising if seq.current in ("sit_to_all_fours", "sit") else crawling
                 return rule(reading)
 
             return check
@@ -176,7 +176,7 @@ def run_scenario(
         warnings.append("map_error_m: no object was mapped")
     not_run = [r.name for r in seq.records if r.status == "not_run"]
     if not_run:
-        warnings.append(f"phases not run (not available yet): {', '.join(not_run)}")
+        warnings.append(f"phases not run: {', '.join(not_run)}")
     result: dict[str, object] = {
         "success": bool(reached and seated and not fell),
         "reached": reached,

@@ -14,7 +14,7 @@ import numpy as np
 
 from icub_cpg.behaviors.crawl import Crawler, CrawlParams
 from icub_cpg.behaviors.episode import Episode, Fell, run_episode
-from icub_cpg.behaviors.relay import CrawlStop, Relay, Stage
+from icub_cpg.behaviors.relay import STOP_TIMEOUT_S, CrawlStop, Relay, Stage
 from icub_cpg.behaviors.transition import PostureTransition, transition_between
 from icub_cpg.robot.protocol import Reading, SelfContact, find
 from icub_cpg.robot.safety import SafeRobot
@@ -48,17 +48,6 @@ the head on the floor, the root link outside 0.08-0.6 m, or the trunk past horiz
 
 TIME_LIMIT_S = 20.0
 """Longest a transition run lasts (s) whatever its keyframes' timeouts; far above them."""
-
-REST_RAD = 0.02
-"""A stopped crawl's rhythms count as off when every offset ``|x - y|`` is below this (rad)..."""
-REST_RADPS = 0.5
-"""... and no joint moves faster than this (rad/s)."""
-STOP_MU = -0.04
-"""``mu`` (rad^2) below the couplings' hold a stopped crawl's rhythms are switched off with
-(:class:`~icub_cpg.behaviors.relay.CrawlStop`): their offsets then decay at the rate
-``a (|mu| + r^2)``, a few per second, instead of within two ticks (``MU_OFF``)."""
-STOP_TIMEOUT_S = 5.0
-"""Longest wait (s) for a stopped crawl to come to rest before handing over anyway."""
 
 
 @dataclass
@@ -197,7 +186,7 @@ def relay_once(
     up = PostureTransition(transition_between("sitting", "all_fours", limits))
     down = PostureTransition(transition_between("all_fours", "sitting", limits))
     crawler = Crawler(params)
-    stop = CrawlStop(crawler, REST_RAD, REST_RADPS, STOP_MU)
+    stop = CrawlStop(crawler)
     stages = [
         Stage("sitting_to_all_fours", up, lambda r, t: up.succeeded),
         Stage("crawl", crawler, lambda r, t: t >= crawl_s - 1e-9),

@@ -66,12 +66,29 @@ def _joint_dofs(model: mujoco.MjModel, joints: Sequence[str]) -> list[int]:
     return dofs
 
 
-def _clip_to_limits(model: mujoco.MjModel, qpos: np.ndarray) -> None:
-    """Clip ``qpos`` (in place) just inside every limited joint's range."""
+def _clip_to_limits(
+    model: mujoco.MjModel, qpos: np.ndarray, margin: float = 1e-6,
+    keep: Sequence[str] = (),
+) -> None:  # fmt: skip
+    """Clip ``qpos`` (in place) just inside every limited joint's range, and the joints not
+    in ``keep`` (names) ``margin`` (rad) inside it (at most to its middle).  A frozen joint
+    within ``mink.ConfigurationLimit``'s margin of a limit leaves the QP without a solution:
+    the limit asks it to move back, the freeze holds it (the neck at 0.37 rad, 0.01 from its
+    limit, while an arm reached)."""
     lo, hi = model.jnt_range.T
     lim = model.jnt_limited.astype(bool)
     adr = model.jnt_qposadr
-    qpos[adr[lim]] = np.clip(qpos[adr[lim]], lo[lim] + 1e-6, hi[lim] - 1e-6)
+    m = np.full(model.njnt, float(margin))
+    for name in keep:
+        m[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, name)] = 1e-6
+    m = np.minimum(m[lim], 0.5 * (hi[lim] - lo[lim]))
+    qpos[adr[lim]] = np.clip(qpos[adr[lim]], lo[lim] + m, hi[lim] - m)
+
+
+def _qpos_adr(model: mujoco.MjModel, joints: Sequence[str]) -> list[int]:
+    """The qpos addresses of hinge or slide ``joints`` (names)."""
+    return [int(model.jnt_qposadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, j)])
+            for j in joints]  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -112,6 +129,7 @@ class PointIK:
         self.configuration = mink.Configuration(model)
         self.posture = mink.PostureTask(model, cost=posture_cost)
         self.limits = [mink.ConfigurationLimit(model, min_distance_from_limits=limit_margin)]
+        self.limit_margin = float(limit_margin)
         self._tasks: dict[str, mink.FrameTask] = {}
         self._freeze: dict[tuple[int, ...], mink.DofFreezingTask] = {}
 
@@ -164,7 +182,8 @@ class PointIK:
         if q0.shape != (self.model.nq,):
             raise ValueError(f"qpos0: expected shape ({self.model.nq},), got {q0.shape}")
         dofs = _joint_dofs(self.model, joints)
-        _clip_to_limits(self.model, q0)
+        given = q0.copy()
+        _clip_to_limits(self.model, q0, self.limit_margin + 1e-6, keep=joints)
         task = self._task(frame)
         task.set_target(mink.SE3.from_translation(target))
         self.configuration.update(q0)
@@ -181,7 +200,10 @@ class PointIK:
             self.configuration.integrate_inplace(v, self.dt)
             err = float(np.linalg.norm(self.point(frame) - target))
             it += 1
-        return IKResult(qpos=self.configuration.q.copy(), error=err, iterations=it)
+        out = given  # the frozen joints as given (their clip only made the QP feasible)
+        moving = _qpos_adr(self.model, joints)
+        out[moving] = self.configuration.q[moving]
+        return IKResult(qpos=out, error=err, iterations=it)
 
 
 _JAC = {"site": mujoco.mj_jacSite, "geom": mujoco.mj_jacGeom, "body": mujoco.mj_jacBody}
