@@ -1,5 +1,7 @@
 """The drumming measurements, in one run, on held-out seeds: writes docs/results/drumming.md
-and docs/results/drumming.json.  About 2 min on 2 cores (``make report``):
+and docs/results/drumming.json.  The example scores, and the random scores 0-19 (``icub-cpg
+drum --random-score K``; drawn, not chosen: none was looked at while the drumming was built)
+with and without the moving tom.  About 5 min on 2 cores (``make report``):
 
     .venv/bin/python experiments/drum_report.py [--duration 30] [--scheduler tcp://HOST:PORT]
 """
@@ -25,8 +27,9 @@ class DrumJob:
     """One drum run: a label, a score file, a tempo to play it at instead (beats/s), flags."""
 
     label: str
-    score: str
+    score: str | None = None
     tempo: float | None = None
+    random_score: int | None = None
     flags: dict[str, bool] = field(default_factory=dict)
     seed: int = 0
     duration: float = 30.0
@@ -34,10 +37,14 @@ class DrumJob:
 
 def drum_job(job: DrumJob) -> dict[str, Any]:
     """Play one :class:`DrumJob`; its JSON result and the job's label."""
-    from icub_cpg.behaviors.score import load_score
+    from icub_cpg.behaviors.score import load_score, random_score
     from icub_cpg.runs.drum import drum_once
 
-    score = load_score(SCORES / job.score)
+    if job.random_score is not None:
+        score = random_score(job.random_score)
+    else:
+        assert job.score is not None
+        score = load_score(SCORES / job.score)
     if job.tempo is not None:
         score = replace(score, tempo=job.tempo)
     run = drum_once(score, job.duration, seed=job.seed, **job.flags)
@@ -63,7 +70,30 @@ def jobs(duration: float) -> list[DrumJob]:
             ),
             DrumJob("no feedback", "basic.yaml", flags={"feedback": False}, **kw),
         ]
+    kw = {"seed": holdout(1)[0], "duration": duration}
+    out += [DrumJob(f"random score {k}", random_score=k, **kw) for k in RANDOM_SCORES]
+    out += [DrumJob(f"random score {k}, moving tom", random_score=k,
+                    flags={"moving_drums": True}, **kw) for k in RANDOM_SCORES]  # fmt: skip
     return out
+
+
+RANDOM_SCORES = range(20)
+"""The random scores of the report (``--random-score``)."""
+
+
+def meets(r: dict[str, Any]) -> dict[str, bool]:
+    """Issue 18's targets for one run: hits >= 98 %, extra <= 2 %, timing median <= 20 ms and
+    p95 <= 50 ms, rim strikes <= 2 % of the strokes, no self-contact above 5 N."""
+    n = max(1, r["scheduled"])
+    t = r["timing_error_ms"]
+    strokes = max(1, r["scheduled"] - r["missed"] + r["extra"] + len(r["rim_hits"]))
+    return {
+        "hits": r["hit_rate"] is not None and r["hit_rate"] >= 0.98,
+        "extra": r["extra"] <= 0.02 * n,
+        "timing": t["median"] is not None and t["median"] <= 20.0 and t["p95"] <= 50.0,
+        "rim": len(r["rim_hits"]) <= 0.02 * strokes,
+        "contact": r["self_contact_peak_n"] <= 5.0,
+    }
 
 
 def _ms(v: float | None) -> str:
@@ -80,10 +110,34 @@ def markdown(results: list[dict[str, Any]], duration: float) -> str:
         f"{duration:g} s per run, seeds {', '.join(map(str, seeds))}, held out (the tuning "
         f"seeds are {TUNING_SEEDS[0]}-{TUNING_SEEDS[-1]}, `icub_cpg.runs.seeds`). Timing "
         "error: hit time minus scheduled time; extra: hits no beat asked for; rim: strikes on "
-        "a rim; realtime: with two runs at once on two cores.",
+        "a rim; contact: the largest force (N) between two of the robot's bodies (arms, "
+        "sticks, trunk); realtime: with two runs at once on two cores.  Random score K: "
+        "`icub-cpg drum --random-score K` (`behaviors.score.random_score`).",
         "",
-        "| run | seed | hits | median / p95 / max (ms) | extra | rim | realtime |",
-        "|---|---|---|---|---|---|---|",
+    ]
+    rnd = [r for r in results if r["label"].startswith("random score")]
+    if rnd:
+        lines += ["Issue 18's targets, per run (hits >= 98 %, extra <= 2 %, timing median <= 20 "
+                  "ms and p95 <= 50 ms, rim <= 2 % of strokes, contact <= 5 N; moving tom: "
+                  "hits >= 95 %):", "",
+                  "| runs | n | hits | extra | timing | rim | contact | every target |",
+                  "|---|---|---|---|---|---|---|---|"]  # fmt: skip
+        for name, moving in (("random scores", False), ("random scores, moving tom", True)):
+            rs = [r for r in rnd if r["label"].endswith("moving tom") == moving]
+            if not rs:
+                continue
+            m = [meets(r) for r in rs]
+            if moving:  # the issue's bar with the tom moved: 95 % of the hits
+                for r, x in zip(rs, m, strict=True):
+                    x["hits"] = r["hit_rate"] is not None and r["hit_rate"] >= 0.95
+            cells = [str(sum(x[k] for x in m)) for k in ("hits", "extra", "timing", "rim",
+                                                          "contact")]  # fmt: skip
+            lines.append(f"| {name} | {len(rs)} | {' | '.join(cells)} | "
+                         f"{sum(all(x.values()) for x in m)} |")  # fmt: skip
+        lines.append("")
+    lines += [
+        "| run | seed | hits | median / p95 / max (ms) | extra | rim | contact (N) | realtime |",
+        "|---|---|---|---|---|---|---|---|",
     ]
     for r in results:
         t = r["timing_error_ms"]
@@ -92,7 +146,8 @@ def markdown(results: list[dict[str, Any]], duration: float) -> str:
         lines.append(
             f"| {r['label']} | {r['seed']} | {heard}/{r['scheduled']} ({rate}) | "
             f"{_ms(t['median'])} / {_ms(t['p95'])} / {_ms(t['max'])} | {r['extra']} | "
-            f"{len(r['rim_hits'])} | {r['realtime_factor']:.1f}x |"
+            f"{len(r['rim_hits'])} | {r.get('self_contact_peak_n', 0.0):.1f} | "
+            f"{r['realtime_factor']:.1f}x |"
         )
     return "\n".join(lines) + "\n"
 

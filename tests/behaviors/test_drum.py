@@ -206,3 +206,29 @@ def test_moving_tom_followed_by_vision_missed_without(vision: bool) -> None:
         assert res["hit_rate"] < 0.95
         assert after == [] and len(rims) >= 4  # the tom strokes after the slide hit its rim
     assert res["extra"] <= 0.02 * res["scheduled"]
+
+
+def test_a_drum_run_reports_its_score_and_self_contact() -> None:
+    """The JSON of a run says which score it played (a random one too) and how hard the
+    robot's parts pressed on each other: none on the issue's score (its hook above checks the
+    contacts one by one)."""
+    from icub_cpg.behaviors.score import random_score
+    from icub_cpg.runs.drum import drum_once
+
+    run = drum_once(load_score(ROOT / "examples" / "scores" / "issue.yaml"), 6.0, vision=False)
+    assert run.result["score"]["right_arm"] == ["snare", "rest", "tom", "snare"]
+    assert run.result["self_contact_peak_n"] == 0.0
+    score = random_score(3)
+    assert drum_once(score, 0.5, vision=False).result["score"] == score.as_dict()
+
+
+@pytest.mark.xfail(strict=True, reason="issue 18: random score 0 (tempo 1.95, both sticks "
+                   "over the whole kit) makes the arms meet: 57.8 N in 10 s, 59 % of its hits, "
+                   "28 rim hits (icub-cpg drum --random-score 0 --duration 10)")
+def test_a_random_score_is_played_without_the_arms_meeting() -> None:
+    from icub_cpg.behaviors.score import random_score
+    from icub_cpg.runs.drum import drum_once
+
+    res = drum_once(random_score(0), 10.0, vision=False).result
+    assert res["self_contact_peak_n"] <= 5.0
+    assert res["hit_rate"] >= 0.98

@@ -87,3 +87,33 @@ def test_unknown_or_unreachable_drum_refused(name: str) -> None:
 def test_too_many_beats(n: int) -> None:
     with pytest.raises(ScoreError, match="right_arm: at most 16"):
         parse_score({"tempo": 1.0, "right_arm": ["snare"] * n})
+
+
+def test_random_scores_are_valid_seeded_and_cover_the_kit() -> None:
+    from icub_cpg.behaviors.score import (
+        DEFAULT_REACH,
+        RANDOM_BEATS,
+        RANDOM_TEMPO,
+        parse_score,
+        random_score,
+    )
+
+    scores = [random_score(s) for s in range(40)]
+    assert random_score(7) == scores[7]  # the same seed, the same score
+    assert len({str(s.as_dict()) for s in scores}) == 40
+    played: dict[str, set[str]] = {p: set() for p in DEFAULT_REACH}
+    for s in scores:
+        assert parse_score(s.as_dict()) == s  # what the validator accepts
+        assert RANDOM_TEMPO[0] <= s.tempo <= RANDOM_TEMPO[1]
+        assert round(s.tempo / 0.05, 6).is_integer()
+        assert RANDOM_BEATS[0] <= s.bar <= RANDOM_BEATS[1]
+        assert s.beat("right_leg", 0) == "bass"  # the phase reference plays the first beat
+        for part, beats in s.parts.items():
+            assert len(beats) == s.bar
+            played[part] |= set(beats)
+    for part, drums in DEFAULT_REACH.items():  # every drum of every part, and rests
+        assert played[part] == {*drums, "rest"}, part
+    tempos = [s.tempo for s in scores]  # spread over the range
+    assert min(tempos) <= 1.2 and max(tempos) >= 1.8
+    with pytest.raises(ValueError, match=r"^seed:"):
+        random_score(-1)

@@ -39,6 +39,7 @@ __all__ = [
     "ScoreError",
     "load_score",
     "parse_score",
+    "random_score",
 ]
 
 PARTS: tuple[str, ...] = ("left_arm", "right_arm", "left_leg", "right_leg", "head")
@@ -217,3 +218,44 @@ def load_score(path: str | Path, reach: Mapping[str, tuple[str, ...]] | None = N
     except (OSError, UnicodeDecodeError) as exc:
         raise ScoreError(f"{p}: --score: cannot read ({exc.__class__.__name__})") from None
     return parse_score(text, source=str(p), reach=reach)
+
+
+RANDOM_TEMPO = (1.0, 2.0)
+"""Tempo range (beats/s) of :func:`random_score` (steps of 0.05) ..."""
+RANDOM_BEATS = (4, 8)
+"""... its bar length range (beats) ..."""
+RANDOM_REST = {"left_arm": 0.25, "right_arm": 0.25, "left_leg": 0.5, "right_leg": 0.5,
+               "head": 0.75}  # fmt: skip
+"""... and the chance of a rest on each beat of each part (the bass drum always on the first
+beat: it is the phase reference)."""
+
+
+def random_score(seed: int, reach: Mapping[str, tuple[str, ...]] | None = None) -> Score:
+    """A score drawn from ``seed`` (0 or more): tempo uniform in :data:`RANDOM_TEMPO` (steps
+    of 0.05 beats/s), a bar of :data:`RANDOM_BEATS` beats, every part as long as the bar, each
+    beat a rest with the chance :data:`RANDOM_REST` of its part or else any drum of the part's
+    ``reach`` (default :data:`DEFAULT_REACH`: any drum a stick can reach, the pedals for the
+    feet, the nod for the head), equally likely; no phase shifts.  It is validated by
+    :func:`parse_score` like a file; the same seed gives the same score."""
+    import numpy as np
+
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise ValueError(f"seed: expected an integer of at least 0, got {seed!r}")
+    reach = DEFAULT_REACH if reach is None else reach
+    rng = np.random.default_rng([0x5C0, seed])
+    lo, hi = RANDOM_TEMPO
+    tempo = round(lo + 0.05 * int(rng.integers(0, round((hi - lo) / 0.05) + 1)), 2)
+    n = int(rng.integers(RANDOM_BEATS[0], RANDOM_BEATS[1] + 1))
+    data: dict[str, Any] = {"tempo": tempo}
+    for part in PARTS:
+        choices = reach.get(part, ())
+        beats = []
+        for k in range(n):
+            if part == REFERENCE_PART and k == 0 and choices:
+                beats.append(choices[0])
+            elif not choices or rng.random() < RANDOM_REST[part]:
+                beats.append(REST)
+            else:
+                beats.append(str(choices[int(rng.integers(0, len(choices)))]))
+        data[part] = beats
+    return parse_score(data, source=f"--random-score {seed}", reach=reach)

@@ -6,19 +6,22 @@ import argparse
 import sys
 from typing import Any
 
-from icub_cpg.cli.options import UsageError, add_seed, number, output_path
+from icub_cpg.cli.options import UsageError, add_seed, integer, number, output_path
 
 
 def cmd_drum(args: argparse.Namespace) -> dict[str, Any]:
     """Run ``icub-cpg drum``: its JSON result."""
-    from icub_cpg.behaviors.score import ScoreError, load_score
+    from icub_cpg.behaviors.score import ScoreError, load_score, random_score
     from icub_cpg.cli.sim_commands import video_path
     from icub_cpg.runs.drum import drum_once
 
-    try:
-        score = load_score(args.score)
-    except ScoreError as exc:  # names the file, line and field
-        raise UsageError(str(exc)) from None
+    if args.score is None:
+        score = random_score(args.random_score)
+    else:
+        try:
+            score = load_score(args.score)
+        except ScoreError as exc:  # names the file, line and field
+            raise UsageError(str(exc)) from None
     video = video_path(args.video)
     plot = output_path("--plot", args.plot, (".png", ".pdf", ".svg"))
     run = drum_once(score, args.duration, feedback=not args.no_feedback,
@@ -38,9 +41,15 @@ def cmd_drum(args: argparse.Namespace) -> dict[str, Any]:
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``drum`` command."""
     p = sub.add_parser("drum", help="play a drum score on the drum stand (seed: Drumming)")
-    p.add_argument("--score", required=True,
-                   help="score file (YAML, e.g. examples/scores/basic.yaml; watched while "
-                        "playing: edits take effect at the next bar)")  # fmt: skip
+    which = p.add_mutually_exclusive_group(required=True)
+    which.add_argument("--score",
+                       help="score file (YAML, e.g. examples/scores/basic.yaml; watched while "
+                            "playing: edits take effect at the next bar)")  # fmt: skip
+    which.add_argument("--random-score", metavar="SEED", type=integer(0, 2**32 - 1),
+                       help="play a random valid score drawn from SEED, 0 to 4294967295 "
+                            "(tempo 1-2 beats/s, 4-8 beats, any drum each part reaches, "
+                            "rests; behaviors.score.random_score); the JSON's score says "
+                            "what it was")  # fmt: skip
     p.add_argument("--duration", type=number(0, 600, "s", open_lo=True), default=30.0,
                    help="simulated seconds to play, more than 0 to 600 (default 30)")  # fmt: skip
     p.add_argument("--moving-drums", action="store_true", help="slide the tom 5 cm mid-run")

@@ -11,7 +11,7 @@ from icub_cpg.behaviors.drum import DrumBehavior
 from icub_cpg.behaviors.episode import Episode, run_episode
 from icub_cpg.behaviors.loop import CONTROL_DT
 from icub_cpg.behaviors.score import Score
-from icub_cpg.robot.protocol import Reading
+from icub_cpg.robot.protocol import Reading, SelfContact, find
 from icub_cpg.robot.safety import SafeRobot
 from icub_cpg.runs.video import start_video
 from icub_cpg.sim.robot import SimRobot
@@ -66,7 +66,12 @@ def drum_once(
     t_move = MOVE_FROM * duration
     steps = max(1, round(MOVE_TIME / CONTROL_DT))
 
+    contact = find(robot, SelfContact)
+    self_peak = [0.0 if contact is None else contact.self_contact_peak_n()]
+
     def slide(reading: Reading) -> None:
+        if contact is not None:
+            self_peak[0] = max(self_peak[0], contact.self_contact_peak_n())
         if moving_drums and t_move <= reading.time < t_move + MOVE_TIME:
             robot.move_drum(MOVE_DRUM, *(v / steps for v in MOVE_BY))
 
@@ -88,6 +93,8 @@ def drum_once(
     result["max_target_step_rad"] = behavior.max_step
     result["vision_frames"] = behavior.vision_frames
     result["rim_hits"] = [{"drum": d, "time_s": t} for d, t, _f in rims.hits if t <= duration]
+    result["self_contact_peak_n"] = self_peak[0]
+    result["score"] = score.as_dict()
     if moving_drums:
         result["moved_drum"] = {"drum": MOVE_DRUM, "by_m": list(MOVE_BY), "from_s": t_move,
                                 "to_s": t_move + MOVE_TIME}  # fmt: skip
