@@ -222,9 +222,12 @@ def test_a_drum_run_reports_its_score_and_self_contact() -> None:
     assert drum_once(score, 0.5, vision=False).result["score"] == score.as_dict()
 
 
-@pytest.mark.xfail(strict=True, reason="issue 18: random score 0 (tempo 1.95, both sticks "
-                   "over the whole kit) makes the arms meet: 57.8 N in 10 s, 59 % of its hits, "
-                   "28 rim hits (icub-cpg drum --random-score 0 --duration 10)")
+@pytest.mark.xfail(
+    strict=True,
+    reason="issue 18: random score 0 (tempo 1.95, both sticks "
+    "over the whole kit) makes the arms meet: 57.8 N in 10 s, 59 % of its hits, "
+    "28 rim hits (icub-cpg drum --random-score 0 --duration 10)",
+)
 def test_a_random_score_is_played_without_the_arms_meeting() -> None:
     from icub_cpg.behaviors.score import random_score
     from icub_cpg.runs.drum import drum_once
