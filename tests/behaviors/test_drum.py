@@ -222,16 +222,25 @@ def test_a_drum_run_reports_its_score_and_self_contact() -> None:
     assert drum_once(score, 0.5, vision=False).result["score"] == score.as_dict()
 
 
+def test_a_score_whose_arms_would_cross_is_refused_before_playing() -> None:
+    from icub_cpg.behaviors.score import ScoreError, random_score
+    from icub_cpg.runs.drum import drum_once
+
+    with pytest.raises(ScoreError, match=r"cannot play this score: beat 1 \(left_arm snare, "
+                       r"right_arm tom\): l_hand and r_hand would meet"):  # fmt: skip
+        drum_once(random_score(0), 5.0, vision=False)
+
+
 @pytest.mark.xfail(
     strict=True,
-    reason="issue 18: random score 0 (tempo 1.95, both sticks "
-    "over the whole kit) makes the arms meet: 57.8 N in 10 s, 59 % of its hits, "
-    "28 rim hits (icub-cpg drum --random-score 0 --duration 10)",
+    reason="issue 18: random score 2 (tempo 1.0, passes the "
+    "crossing check) is heard on 76 % of its beats with 42 extra hits and 193 "
+    "rim hits in 20 s (icub-cpg drum --random-score 2 --duration 20)",
 )
-def test_a_random_score_is_played_without_the_arms_meeting() -> None:
+def test_a_random_score_that_passes_the_check_is_played_on_time() -> None:
     from icub_cpg.behaviors.score import random_score
     from icub_cpg.runs.drum import drum_once
 
-    res = drum_once(random_score(0), 10.0, vision=False).result
+    res = drum_once(random_score(2), 10.0, vision=False).result
     assert res["self_contact_peak_n"] <= 5.0
-    assert res["hit_rate"] >= 0.98
+    assert res["hit_rate"] >= 0.98 and res["extra"] <= 0.02 * res["scheduled"]

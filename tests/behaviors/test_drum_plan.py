@@ -97,3 +97,60 @@ def test_no_learning_with_gain_zero() -> None:
     timing = ContactTiming(gain=0.0)
     timing.observe("left_leg", ("left_leg", "rest", "hihat"), 0.05)
     assert timing.stroke == {} and timing.limb["left_leg"] == SERVO_LAG
+
+
+def _nominal(planner: StrokePlanner) -> dict[str, np.ndarray]:
+    return {n: d.pos for n, d in planner.kit.items()}
+
+
+def test_no_stroke_lets_its_arm_meet_the_body(planner) -> None:
+    from icub_cpg.behaviors.drum_plan import MEET_M, stroke_poses
+
+    for part, drums in (("left_arm", ("snare", "tom", "crash")),
+                        ("right_arm", ("snare", "tom", "ride"))):  # fmt: skip
+        for drum in drums:
+            s = planner.stroke(part, drum, planner.kit[drum].pos)
+            assert s.clearance >= MEET_M, (part, drum)
+            jn = planner.joints
+            for pose in stroke_poses(s):
+                q = jn.q_start.copy()
+                q[jn.idx[jn.part_idx[part]]] = pose
+                gap, a, b = planner.kin.clearance(q, part, 1.0)  # measured again, uncapped
+                assert MEET_M <= gap < 1.0 and a and b
+
+
+def test_sticks_crossing_at_once_are_refused_naming_beat_and_bodies(planner) -> None:
+    from icub_cpg.behaviors.drum_plan import score_conflicts
+    from icub_cpg.behaviors.score import load_score, parse_score, random_score
+
+    root = __import__("pathlib").Path(__file__).resolve().parents[2] / "examples" / "scores"
+    for f in ("basic.yaml", "issue.yaml"):
+        assert score_conflicts(load_score(root / f), planner, _nominal(planner)) == []
+    # the snare is on the right, the tom on the left: left stick on the snare and right
+    # stick on the tom on the same beat cross the arms
+    cross = parse_score({"tempo": 1.0, "left_arm": ["snare", "rest"],
+                         "right_arm": ["tom", "rest"]})  # fmt: skip
+    why = score_conflicts(cross, planner, _nominal(planner))
+    assert why and why[0].startswith("beat 1 (left_arm snare, right_arm tom): l_hand and r_hand")
+    assert score_conflicts(random_score(0), planner, _nominal(planner))[0].startswith("beat 1 ")
+
+
+def test_an_arm_waits_out_of_the_way_of_the_other(planner) -> None:
+    # random score 12, beat 4: the left stick rests before the snare while the right plays
+    # the tom; waiting over the snare would cross the right arm
+    from icub_cpg.behaviors.drum_plan import CLEAR_M, arm_poses, score_conflicts, wait_pose
+    from icub_cpg.behaviors.score import random_score
+
+    score, pos = random_score(12), _nominal(planner)
+    assert (score.beat("left_arm", 3), score.beat("right_arm", 3)) == ("rest", "tom")
+    over_snare = planner.stroke("left_arm", "snare", pos["snare"]).top
+    wait = wait_pose(score, planner, pos, "left_arm", 3)
+    assert not np.allclose(wait, over_snare)
+    poses = arm_poses(score, planner, pos, 3)
+    jn = planner.joints
+    q = jn.q_start.copy()
+    q[jn.idx[jn.part_idx["left_arm"]]] = poses["left_arm"][0]
+    for right in poses["right_arm"]:
+        q[jn.idx[jn.part_idx["right_arm"]]] = right
+        assert planner.kin.clearance(q, "left_arm", 1.0)[0] >= CLEAR_M
+    assert score_conflicts(score, planner, pos) == []

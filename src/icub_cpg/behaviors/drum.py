@@ -37,12 +37,15 @@ from pathlib import Path
 import numpy as np
 
 from icub_cpg.behaviors.drum_plan import (
+    ARMS,
     PART_DOFS,
     TIMING_GAIN,
     ContactTiming,
     DrumJoints,
     Stroke,
     StrokePlanner,
+    score_conflicts,
+    wait_pose,
 )
 from icub_cpg.behaviors.drum_schedule import BeatSchedule, Scheduled
 from icub_cpg.behaviors.drum_state import BeatClock, Drive, DrumLog, HitReflex, PendingStart
@@ -168,6 +171,16 @@ class DrumBehavior:
         except OSError:
             return None
 
+    def conflicts(self, robot: Robot, reading: Reading) -> list[str]:
+        """Why :attr:`score` cannot be played on ``robot`` from ``reading``'s posture, with
+        the kit where the robot is told it is (empty: it can;
+        :func:`~icub_cpg.behaviors.drum_plan.score_conflicts`)."""
+        joints = DrumJoints.of(robot, self.dofs, reading.q)
+        instruments = find(robot, Instruments)
+        kit = {d.name: d for d in (instruments.drum_kit() if instruments is not None else ())}
+        planner = StrokePlanner(robot.kinematics, joints, kit)
+        return score_conflicts(self.score, planner, {n: d.pos for n, d in kit.items()})
+
     def start(self, robot: Robot, reading: Reading) -> None:
         """Set the generator up at ``reading``'s posture; limbs go to their first hover."""
         joints = DrumJoints.of(robot, self.dofs, reading.q)
@@ -244,7 +257,9 @@ class DrumBehavior:
             return
         if what == REST:
             nxt = p.beats.next_drum(part, si, j)
-            if nxt is not None:  # wait at the top of the next drum's stroke (clear of rims)
+            if part in ARMS:  # the next drum's top, unless the other stick plays there
+                dr.goal[ii] = wait_pose(seg.score, p.planner, p.tracker.est, part, j)
+            elif nxt is not None:  # wait at the top of the next drum's stroke (clear of rims)
                 dr.goal[ii] = self._stroke(part, nxt).top
             amp2 = np.maximum(np.abs(dr.mu[ii]), MU_FLOOR)
             dr.mu[ii] = -amp2
@@ -344,6 +359,11 @@ class DrumBehavior:
         self._mtime = m
         try:
             score = load_score(self.score_file)
+            p = self._playing
+            why = score_conflicts(score, p.planner, p.tracker.est)
+            if why:
+                raise ScoreError(f"{self.score_file}: the robot cannot play this score: "
+                                 + "; ".join(why))  # fmt: skip
         except ScoreError as exc:
             msg = f"score file changed but is not valid, still playing the old one: {exc}"
             print(f"icub-cpg drum: {msg}", file=sys.stderr)

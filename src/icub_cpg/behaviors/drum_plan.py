@@ -17,10 +17,10 @@ from typing import Protocol
 
 import numpy as np
 
-from icub_cpg.behaviors.score import PARTS
+from icub_cpg.behaviors.score import NOD, PARTS, REST, Score
 from icub_cpg.robot.icub import LIMB_DOFS, LIMBS
 from icub_cpg.robot.icub import PARTS as BODY_PARTS
-from icub_cpg.robot.protocol import DrumInfo, InverseKinematics, Kinematics, Robot
+from icub_cpg.robot.protocol import Clearance, DrumInfo, InverseKinematics, Kinematics, Robot
 
 PART_DOFS: dict[str, tuple[str, ...]] = {**LIMB_DOFS, "head": BODY_PARTS["head"]}
 """The drumming DoFs of each score part: 4 per limb, the 3 neck joints."""
@@ -54,6 +54,19 @@ IK_TOLERANCE = 0.003
 """An IK solution whose striking point is within this (m) of its target is accepted."""
 IK_ATTEMPTS = 3
 """IK tries per stroke: the seeded one, then random seeds in the joint limits (rng 1, 2, ...)."""
+CLEAR_M = 0.01
+"""Distances (m) between an arm and the rest of the body are measured up to this much."""
+MEET_M = 0.0
+"""An arm nearer than this (m: touching) to the rest of the body: a stroke whose arm meets it
+(at its top or where its tip meets the head, the other limbs where they start) is planned
+again from another IK seed, up to :data:`CLEAR_ATTEMPTS` seeds, the clearest kept (a clear
+first answer is kept as before: a stroke re-planned from its old top stays near it); two
+poses of a score whose arms meet cannot be played."""
+CLEAR_ATTEMPTS = 8
+"""IK seeds tried for a stroke while its arm meets the body (the first :data:`IK_ATTEMPTS`
+first)."""
+PATH_SAMPLES = 4
+"""Points checked along an arm's move from one beat's pose to the next (joint space)."""
 CONTACT_SAMPLES = 64
 """Points along the down-swing at which the striking point's height is evaluated."""
 
@@ -117,6 +130,9 @@ class Stroke:
     contact: float
     target: np.ndarray
     error: float
+    clearance: float = math.inf
+    """Smallest distance (m) from the arm to the rest of the body at the stroke's top and bottom,
+    the other limbs at their start (``inf`` when the kinematics cannot say)."""
 
     @property
     def top(self) -> np.ndarray:
@@ -162,8 +178,10 @@ class StrokePlanner:
         if old is not None:
             seed[ji] = old.top
         up = np.array([0.0, 0.0, 1.0])
+        clear = kin if isinstance(kin, Clearance) and part in ELBOW_OUT_JOINT else None
         best = None
-        for attempt in range(IK_ATTEMPTS):
+        met = False
+        for attempt in range(CLEAR_ATTEMPTS if clear is not None else IK_ATTEMPTS):
             if attempt:
                 rng = np.random.default_rng(attempt)
                 seed = jn.q_start.copy()
@@ -174,14 +192,23 @@ class StrokePlanner:
                 float(np.linalg.norm(kin.point(q_top, frame) - (pos + top * up))),
                 float(np.linalg.norm(kin.point(q_bot, frame) - (pos - depth * up))),
             )
-            if best is None or e < best[0]:
-                best = (e, q_top, q_bot)
-            if e < IK_TOLERANCE:
-                break
-        e, q_top, q_bot = best
+            c = math.inf
+            if clear is not None:  # at the top and where the tip meets the head (the head
+                # stops the stick: the bottom, 3 cm below it, is never reached)
+                q_head = q_top + top / (top + depth) * (q_bot - q_top)
+                c = min(clear.clearance(q, part, CLEAR_M)[0] for q in (q_top, q_head))
+            # the first seed whose answer hits the head and keeps clear of the body; else the
+            # one that hits it clearest, else the nearest miss
+            rank = (e < IK_TOLERANCE and c >= MEET_M, e < IK_TOLERANCE, min(c, CLEAR_M), -e)
+            if best is None or rank > best[0]:
+                best = (rank, e, c, q_top, q_bot)
+            met = met or c < MEET_M
+            if rank[0] or (attempt + 1 >= IK_ATTEMPTS and not met):
+                break  # (more seeds only while an answer met the body)
+        _, e, c, q_top, q_bot = best
         a, b = q_top[ji], q_bot[ji]
         goal, delta = (a + b) / 2, (b - a) / 2
-        return Stroke(goal, delta, self._contact(part, goal, delta, pos), target.copy(), e)
+        return Stroke(goal, delta, self._contact(part, goal, delta, pos), target.copy(), e, c)
 
     def _contact(self, part: str, goal: np.ndarray, delta: np.ndarray, pos: np.ndarray) -> float:
         """Cycles from the striking point crossing the head's height to the stroke's lowest
@@ -240,3 +267,117 @@ class ContactTiming:
             lag = self.stroke.get(key, self.limb[part]) - max(self.gain, 1.0 / n) * err
             self.stroke[key] = float(np.clip(lag, lo, hi))
         self.limb[part] = float(np.clip(self.limb[part] - self.gain * err, lo, hi))
+
+
+ARMS = ("left_arm", "right_arm")
+
+
+def _drum_near(score: Score, arm: str, beat: int, step: int) -> str | None:
+    """The first drum ``arm`` plays from ``beat + step`` on, going ``step`` (+1 or -1) beats at
+    a time round the bar; None if it plays none."""
+    for k in range(1, score.bar + 1):
+        b = score.beat(arm, beat + step * k)
+        if b not in (REST, NOD):
+            return b
+    return None
+
+
+def _q_with(planner: StrokePlanner, pose: Mapping[str, np.ndarray]) -> np.ndarray:
+    jn = planner.joints
+    q = jn.q_start.copy()
+    for arm, v in pose.items():
+        q[jn.idx[jn.part_idx[arm]]] = v
+    return q
+
+
+def wait_pose(
+    score: Score, planner: StrokePlanner, pos: Mapping[str, np.ndarray], arm: str, beat: int
+) -> np.ndarray:
+    """Where ``arm`` (its DoFs, rad) waits on a rest at ``beat``: the top of the stroke of the
+    next drum it plays, unless there it would meet (nearer than :data:`MEET_M`) the other arm
+    playing on that beat (:func:`stroke_poses`); then the top of the previous drum's stroke,
+    then the start pose, the first that does not meet it or else the clearest.  (An arm asked
+    to wait where the other one plays crossed it: random scores 1, 12, 14, 15.)"""
+    jn = planner.joints
+    start = jn.q_start[jn.idx[jn.part_idx[arm]]]
+    nxt, prev = _drum_near(score, arm, beat, 1), _drum_near(score, arm, beat, -1)
+    cands = [planner.stroke(arm, d, pos[d]).top for d in (nxt, prev) if d is not None]
+    cands.append(start)
+    other = ARMS[1 - ARMS.index(arm)]
+    what = score.beat(other, beat)
+    kin = planner.kin
+    if what in (REST, NOD) or not isinstance(kin, Clearance):
+        return cands[0]
+    playing = stroke_poses(planner.stroke(other, what, pos[what]))
+    best = None
+    for c in cands:
+        gap = min(kin.clearance(_q_with(planner, {arm: c, other: o}), arm, CLEAR_M)[0]
+                  for o in playing)  # fmt: skip
+        if gap >= MEET_M:
+            return c
+        if best is None or gap > best[0]:
+            best = (gap, c)
+    assert best is not None
+    return best[1]
+
+
+def arm_poses(
+    score: Score, planner: StrokePlanner, pos: Mapping[str, np.ndarray], beat: int
+) -> dict[str, list[np.ndarray]]:
+    """Each arm's joint angles (its DoFs, rad) on ``beat`` of ``score``'s bar: a stroke's top
+    and where it meets the head (:func:`stroke_poses`), or, on a rest, where it waits
+    (:func:`wait_pose`)."""
+    out = {}
+    for arm in ARMS:
+        what = score.beat(arm, beat)
+        if what in (REST, NOD):
+            out[arm] = [wait_pose(score, planner, pos, arm, beat)]
+        else:
+            out[arm] = list(stroke_poses(planner.stroke(arm, what, pos[what])))
+    return out
+
+
+def stroke_poses(s: Stroke) -> tuple[np.ndarray, np.ndarray]:
+    """A stroke's top and the pose where its tip meets the head (the head stops the stick
+    there: the bottom, :data:`ARM_DEPTH` below, is never reached), the limb's DoFs (rad)."""
+    bottom = s.goal + s.delta
+    return s.top, s.top + ARM_TOP / (ARM_TOP + ARM_DEPTH) * (bottom - s.top)
+
+
+def score_conflicts(
+    score: Score, planner: StrokePlanner, pos: Mapping[str, np.ndarray]
+) -> list[str]:
+    """Why ``score`` cannot be played with these strokes, beat by beat (empty: it can): on a
+    beat, the two arms at their poses (:func:`arm_poses`, each of one with each of the other), or
+    between a beat and the next (:data:`PATH_SAMPLES` points along both arms' moves), an arm
+    nearer than :data:`MEET_M` to the other arm or the body (``Clearance``).  Drum positions
+    ``pos`` (root frame, m) by name.  Parts sound at their own phase shifts; the check pairs
+    beats by their index in the bar.  Without ``Clearance`` nothing is checked."""
+    kin = planner.kin
+    if not isinstance(kin, Clearance):
+        return []
+    problems = []
+
+    def meet(pose: Mapping[str, np.ndarray]) -> tuple[float, str, str]:
+        q = _q_with(planner, pose)
+        return min((kin.clearance(q, arm, CLEAR_M) for arm in ARMS), key=lambda r: r[0])
+
+    for k in range(score.bar):
+        here, after = arm_poses(score, planner, pos, k), arm_poses(score, planner, pos, k + 1)
+        worst = min((meet({"left_arm": a, "right_arm": b})
+                     for a in here["left_arm"] for b in here["right_arm"]),
+                    key=lambda r: r[0])  # fmt: skip
+        where = f"beat {k + 1}"
+        if worst[0] >= MEET_M:  # on the beat clear: the moves to the next beat
+            a0, b0 = here["left_arm"][0], here["right_arm"][0]
+            a1, b1 = after["left_arm"][0], after["right_arm"][0]
+            for f in np.linspace(0.0, 1.0, PATH_SAMPLES + 2)[1:-1]:
+                r = meet({"left_arm": a0 + f * (a1 - a0), "right_arm": b0 + f * (b1 - b0)})
+                if r[0] < worst[0]:
+                    worst = r
+            where = f"from beat {k + 1} to beat {(k + 1) % score.bar + 1}"
+        if worst[0] < MEET_M:
+            plays = ", ".join(f"{arm} {score.beat(arm, k)}" for arm in ARMS)
+            problems.append(f"{where} ({plays}): {worst[1]} and {worst[2]} would meet "
+                            f"({100 * worst[0]:+.1f} cm)")  # fmt: skip
+    return problems

@@ -15,8 +15,10 @@ def cmd_drum(args: argparse.Namespace) -> dict[str, Any]:
     from icub_cpg.cli.sim_commands import video_path
     from icub_cpg.runs.drum import drum_once
 
+    source = args.score
     if args.score is None:
         score = random_score(args.random_score)
+        source = f"--random-score {args.random_score}"
     else:
         try:
             score = load_score(args.score)
@@ -24,10 +26,13 @@ def cmd_drum(args: argparse.Namespace) -> dict[str, Any]:
             raise UsageError(str(exc)) from None
     video = video_path(args.video)
     plot = output_path("--plot", args.plot, (".png", ".pdf", ".svg"))
-    run = drum_once(score, args.duration, feedback=not args.no_feedback,
-                    vision=not args.no_vision, moving_drums=args.moving_drums, seed=args.seed,
-                    video=video, score_file=args.score,
-                    progress="drum" if args.duration >= 5 else None)  # fmt: skip
+    try:
+        run = drum_once(score, args.duration, feedback=not args.no_feedback,
+                        vision=not args.no_vision, moving_drums=args.moving_drums,
+                        seed=args.seed, video=video, score_file=args.score,
+                        progress="drum" if args.duration >= 5 else None)  # fmt: skip
+    except ScoreError as exc:  # a score the arms cannot play: refused before playing
+        raise UsageError(str(exc).replace("the score:", f"{source}:", 1)) from None
     if video is not None and not any(w.startswith("no video") for w in run.warnings):
         print(f"wrote {video}", file=sys.stderr)
     if plot is not None:

@@ -94,6 +94,19 @@ class StanceSolution:
 
 
 @runtime_checkable
+class Clearance(Protocol):
+    """Optional extra of a :class:`Kinematics`: how near an arm comes to the rest of the body."""
+
+    def clearance(self, q: np.ndarray, arm: str, within: float = 0.05) -> tuple[float, str, str]:
+        """With joint angles ``q``: the smallest distance (m; negative when they overlap)
+        between the arm ``arm`` (``left_arm`` or ``right_arm``: upper arm, forearm, hand and
+        what it holds) and any other body of the robot but the shoulder it hangs from, and
+        the two bodies' names; a distance above ``within`` (m) is given as ``within`` (with
+        empty names)."""
+        ...
+
+
+@runtime_checkable
 class StanceKinematics(Protocol):
     """Optional extras of a :class:`Kinematics`: whole-body IK on supports, free base.
 

@@ -10,7 +10,7 @@ from icub_cpg.analysis.drumming import evaluate
 from icub_cpg.behaviors.drum import DrumBehavior
 from icub_cpg.behaviors.episode import Episode, run_episode
 from icub_cpg.behaviors.loop import CONTROL_DT
-from icub_cpg.behaviors.score import Score
+from icub_cpg.behaviors.score import Score, ScoreError
 from icub_cpg.robot.protocol import Reading, SelfContact, find
 from icub_cpg.robot.safety import SafeRobot
 from icub_cpg.runs.video import start_video
@@ -50,11 +50,14 @@ def drum_once(
     video: Path | None = None,
     score_file: str | Path | None = None,
     progress: str | None = None,
+    check: bool = True,
 ) -> DrumRun:
     """Play ``score`` for ``duration`` s on the drum stand; ``feedback``: hits freeze the limb
     (Eqs 1-2); ``vision``: drum positions from the eye cameras (else the nominal kit);
     ``moving_drums``: slide :data:`MOVE_DRUM` by :data:`MOVE_BY` mid-run; ``score_file``:
-    watched while playing, a valid change heard from the next bar."""
+    watched while playing, a valid change heard from the next bar; ``check``: refuse a score
+    the arms cannot play without meeting (``ScoreError`` naming the beats and the bodies,
+    :meth:`DrumBehavior.conflicts`) before playing."""
     robot = SimRobot(DrumStand(), seed=seed)
     warnings: list[str] = []
     why_not = start_video(robot, video)
@@ -63,6 +66,12 @@ def drum_once(
     rims = HitDetector(robot.model, threshold=robot.HIT_THRESHOLD, zone="rim")
     robot.add_step_hook(rims.update)
     behavior = DrumBehavior(score, feedback=feedback, vision=vision, score_file=score_file)
+    if check:
+        why = behavior.conflicts(robot, robot.read())
+        if why:
+            robot.close()
+            raise ScoreError(f"{score_file or 'the score'}: the robot cannot play this score: "
+                             + "; ".join(why))  # fmt: skip
     t_move = MOVE_FROM * duration
     steps = max(1, round(MOVE_TIME / CONTROL_DT))
 

@@ -36,8 +36,8 @@ from icub_cpg.sim.worlds import Flat, Obstacle, Target
 __all__ = ["REACH_M", "ScenarioRun", "catalogue", "room_world", "run_scenario"]
 
 REACH_M = 0.25
-"""``arrived``: the toy's footprint within this horizontal distance (m) of a shoulder, ahead of
-the shoulders (the iCub's arm, shoulder to palm, is ~0.3 m)."""
+"""``arrived``: when the crawl has stopped, the toy's footprint within this horizontal distance
+(m) of a shoulder, ahead of the shoulders (the iCub's arm, shoulder to palm, is ~0.3 m)."""
 MAX_S = 130.0
 """Longest run (s of simulated time): the crawl phase's own timeout is 110 s."""
 PALMS = ("l_hand", "r_hand")
@@ -121,10 +121,14 @@ def run_scenario(
         def checker(self, robot: Robot):
             return lambda reading: "phases over" if seq.finished else None
 
+    stopped: dict[str, np.ndarray] = {}  # the shoulders when the crawl has stopped (metrics)
+
     def on_tick(reading: Reading) -> None:
         while pending and reading.time >= pending[0][0]:
             _, mid, x, y = pending.pop(0)
             move_object(robot, by_id[mid], x, y)
+        if not stopped and (seq.current == "reach" or seq.finished):
+            stopped.update({b: body_point(robot, b)[:2] for b in SHOULDER_BODIES})
 
     class PhaseFall:
         name = CRAWL_FALL.name
@@ -133,7 +137,8 @@ def run_scenario(
             rising, crawling = TRANSITION_FALL.checker(robot), CRAWL_FALL.checker(robot)
 
             def check(reading: Reading) -> str | None:
-                rule = rising if seq.current in ("sit_to_all_fours", "sit") else crawling
+                seated = seq.current == "sit" or (seq.finished and seq.records[-1].status == "done")
+                rule = rising if seq.current == "sit_to_all_fours" or seated else crawling
                 return rule(reading)
 
             return check
@@ -158,7 +163,7 @@ def run_scenario(
     fwd = np.array([math.cos(psi), math.sin(psi)])
     reach = []
     for b in SHOULDER_BODIES:
-        s = body_point(robot, b)[:2]
+        s = stopped.get(b, body_point(robot, b)[:2])
         ahead = float((toy_c - s) @ fwd) > 0
         reach.append(ahead and _box_distance(s, toy_c, toy_half[:2]) <= REACH_M)
     crawl_rec = seq.records[PHASES.index("crawl")]

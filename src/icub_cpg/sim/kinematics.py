@@ -36,6 +36,8 @@ class SimKinematics:
         self._root = model.body("root_link").id
         # views into self.data, made once (each attribute access builds a new array object)
         self._xpos, self._xmat = self.data.xpos, self.data.xmat.reshape(-1, 3, 3)
+        self._pairs: dict[str, list[tuple[int, int]]] = {}
+        self._fromto = np.zeros(6)
 
     def _qpos(self, q: np.ndarray) -> np.ndarray:
         qpos = self.model.qpos0.copy()
@@ -63,6 +65,54 @@ class SimKinematics:
         if kind == 1:
             return d.site_xpos[i], d.site_xmat[i].reshape(3, 3)
         return d.geom_xpos[i], d.geom_xmat[i].reshape(3, 3)
+
+    ARM_BODIES = ("upper_arm", "elbow_1", "forearm", "wrist_1", "hand")
+    """The bodies of an arm :meth:`clearance` measures (after ``l_`` or ``r_``)."""
+
+    def _arm_pairs(self, arm: str) -> list[tuple[int, int]]:
+        pairs = self._pairs.get(arm)
+        if pairs is None:
+            from icub_cpg.sim.placement import robot_geoms
+
+            if arm not in ("left_arm", "right_arm"):
+                raise ValueError(f"arm: expected left_arm or right_arm, got {arm!r}")
+            m = self.model
+            side = arm[0]
+            mine = {m.body(f"{side}_{b}").id for b in self.ARM_BODIES}
+            shoulder = {m.body(f"{side}_shoulder_{k}").id for k in (1, 2, 3)}
+            geoms = robot_geoms(m)
+            a = [g for g in geoms if m.geom_bodyid[g] in mine]
+            b = [g for g in geoms if m.geom_bodyid[g] not in mine | shoulder]
+            excluded = {(int(x) >> 16, int(x) & 0xFFFF) for x in m.exclude_signature}
+
+            def collides(i: int, j: int) -> bool:  # MuJoCo's own filters
+                bi, bj = int(m.geom_bodyid[i]), int(m.geom_bodyid[j])
+                if (bi, bj) in excluded or (bj, bi) in excluded:
+                    return False
+                if m.body_parentid[bi] == bj or m.body_parentid[bj] == bi:
+                    return False
+                return bool(m.geom_contype[i] & m.geom_conaffinity[j]
+                            or m.geom_contype[j] & m.geom_conaffinity[i])  # fmt: skip
+
+            pairs = self._pairs[arm] = [(i, j) for i in a for j in b if collides(i, j)]
+        return pairs
+
+    def clearance(self, q: np.ndarray, arm: str, within: float = 0.05) -> tuple[float, str, str]:
+        """See :class:`~icub_cpg.robot.protocol.Clearance`: ``mujoco.mj_geomDistance`` between
+        the arm's colliding geoms and every other colliding geom of the robot but its shoulder
+        links', the pairs MuJoCo would let collide (the model's excluded body pairs, parent and
+        child, contype/conaffinity), in this private copy of the model (base at the origin)."""
+        pairs = self._arm_pairs(arm)
+        self.pose(q, "root_link")  # posed at q
+        m, d = self.model, self.data
+        best, names = float(within), ("", "")
+        fromto = self._fromto
+        for g1, g2 in pairs:
+            dist = mujoco.mj_geomDistance(m, d, g1, g2, best, fromto)
+            if dist < best:
+                best = float(dist)
+                names = (m.body(m.geom_bodyid[g1]).name, m.body(m.geom_bodyid[g2]).name)
+        return best, names[0], names[1]
 
     def point(self, q: np.ndarray, frame: str, offset: np.ndarray | None = None) -> np.ndarray:
         pos, rot = self.pose(q, frame)
