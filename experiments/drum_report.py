@@ -37,7 +37,7 @@ class DrumJob:
 
 def drum_job(job: DrumJob) -> dict[str, Any]:
     """Play one :class:`DrumJob`; its JSON result and the job's label."""
-    from icub_cpg.behaviors.score import load_score, random_score
+    from icub_cpg.behaviors.score import ScoreError, load_score, random_score
     from icub_cpg.runs.drum import drum_once
 
     if job.random_score is not None:
@@ -47,7 +47,11 @@ def drum_job(job: DrumJob) -> dict[str, Any]:
         score = load_score(SCORES / job.score)
     if job.tempo is not None:
         score = replace(score, tempo=job.tempo)
-    run = drum_once(score, job.duration, seed=job.seed, **job.flags)
+    try:
+        run = drum_once(score, job.duration, seed=job.seed, **job.flags)
+    except ScoreError as exc:  # refused before playing: the arms would meet
+        return {"label": job.label, "seed": job.seed, "refused": str(exc),
+                "score": score.as_dict()}  # fmt: skip
     return {"label": job.label, "seed": job.seed, **plain(run.result)}
 
 
@@ -112,7 +116,8 @@ def markdown(results: list[dict[str, Any]], duration: float) -> str:
         "error: hit time minus scheduled time; extra: hits no beat asked for; rim: strikes on "
         "a rim; contact: the largest force (N) between two of the robot's bodies (arms, "
         "sticks, trunk); realtime: with two runs at once on two cores.  Random score K: "
-        "`icub-cpg drum --random-score K` (`behaviors.score.random_score`).",
+        "`icub-cpg drum --random-score K` (`behaviors.score.random_score`); refused: the "
+        "score's arms would meet (`behaviors.drum_plan.score_conflicts`), not played.",
         "",
     ]
     rnd = [r for r in results if r["label"].startswith("random score")]
@@ -120,26 +125,31 @@ def markdown(results: list[dict[str, Any]], duration: float) -> str:
         lines += ["Issue 18's targets, per run (hits >= 98 %, extra <= 2 %, timing median <= 20 "
                   "ms and p95 <= 50 ms, rim <= 2 % of strokes, contact <= 5 N; moving tom: "
                   "hits >= 95 %):", "",
-                  "| runs | n | hits | extra | timing | rim | contact | every target |",
-                  "|---|---|---|---|---|---|---|---|"]  # fmt: skip
+                  "| runs | n | refused | hits | extra | timing | rim | contact | every target |",
+                  "|---|---|---|---|---|---|---|---|---|"]  # fmt: skip
         for name, moving in (("random scores", False), ("random scores, moving tom", True)):
             rs = [r for r in rnd if r["label"].endswith("moving tom") == moving]
             if not rs:
                 continue
-            m = [meets(r) for r in rs]
+            played = [r for r in rs if "refused" not in r]
+            m = [meets(r) for r in played]
             if moving:  # the issue's bar with the tom moved: 95 % of the hits
-                for r, x in zip(rs, m, strict=True):
+                for r, x in zip(played, m, strict=True):
                     x["hits"] = r["hit_rate"] is not None and r["hit_rate"] >= 0.95
             cells = [str(sum(x[k] for x in m)) for k in ("hits", "extra", "timing", "rim",
                                                           "contact")]  # fmt: skip
-            lines.append(f"| {name} | {len(rs)} | {' | '.join(cells)} | "
-                         f"{sum(all(x.values()) for x in m)} |")  # fmt: skip
+            lines.append(f"| {name} | {len(rs)} | {len(rs) - len(played)} | "
+                         f"{' | '.join(cells)} | {sum(all(x.values()) for x in m)} |")  # fmt: skip
         lines.append("")
     lines += [
         "| run | seed | hits | median / p95 / max (ms) | extra | rim | contact (N) | realtime |",
         "|---|---|---|---|---|---|---|---|",
     ]
     for r in results:
+        if "refused" in r:
+            why = r["refused"].split("cannot play this score: ", 1)[-1]
+            lines.append(f"| {r['label']} | {r['seed']} | refused: {why} | | | | | |")
+            continue
         t = r["timing_error_ms"]
         heard = r["scheduled"] - r["missed"]
         rate = "-" if r["hit_rate"] is None else f"{100 * r['hit_rate']:.1f} %"
