@@ -102,10 +102,15 @@ REACH_Z = 0.15
 """... a taller one on its near side at this height (m; the palm then has to face the side)."""
 REACH_VIA_BACK_M = 0.05
 """On the way to a toy's top the palm first goes this far (m) in front of its near edge ..."""
-REACH_VIA_UP_M = 0.06
-"""... and this far above its top (m), until within :data:`REACH_VIA_TOL_M` (m) of there: the
-straight way from the floor to the top ran the hand into the toy's side (issue layout, seed
-21)."""
+REACH_VIA_UP_M = 0.1
+"""... and this far above its top (m) ..."""
+REACH_ABOVE_M = 0.08
+"""... then this far (m) straight above the point, each until within :data:`REACH_VIA_TOL_M`
+(m) of it: the straight way from the floor to the top ran the hand into the toy's side, and
+one point in front of the edge (5 cm, 6 cm up) left the hand hooked on the edge, the palm 3 cm
+above the top and 2 cm in front of the toy (issue layout, start seed 21)."""
+VIAS = 2
+"""Points on the way to a low toy's top."""
 REACH_VIA_TOL_M = 0.03
 REACH_HOLD_S = 0.3
 """The palm must stay within ``REACH_TOL`` of the point this long (s) for the reach to count."""
@@ -539,18 +544,21 @@ class ReachToy:
     hand whose shoulder is nearer it, the toy taken as a cylinder of its catalogued half-width
     round its mapped centre: a toy no taller than :data:`REACH_TOP_MAX_M` is touched on its
     top, :data:`REACH_INSET_M` inside the edge nearest that shoulder, by way of a point above
-    and in front of that edge (:data:`REACH_VIA_BACK_M`, :data:`REACH_VIA_UP_M`); a taller one
+    and in front of that edge (:data:`REACH_VIA_BACK_M`, :data:`REACH_VIA_UP_M`) and one above
+    the point (:data:`REACH_ABOVE_M`); a taller one
     (or one of unknown height) on that side at :data:`REACH_Z`.  The point follows the map (a
     toy that moves is followed).  Done once the palm (measured: joint readings through the
     kinematics, and the base pose) has been within :data:`~icub_cpg.behaviors.reach.REACH_TOL`
     of that point for :data:`REACH_HOLD_S`; failed when the IK finds the point out of the arm's
     reach, the toy leaves the map, or after :data:`REACH_TIMEOUT_S`.
 
-    Measured (issue layout, start seed 21, from all fours): the hand comes down on the toy's
-    top on its edge, the wrist bent 0.4 rad off its goal, and the palm stays 6-7 cm above the
-    point: the reach fails.  The IK places the palm's point only, not which way it faces; asked
-    for a palm facing down too (``mink.AxisAlignTask``), the point 0.25-0.31 m up was out of
-    the arm's reach, and so was the side of the toy with the palm facing it."""
+    Measured (issue layout, start seed 21, from all fours): the palm comes over the point but
+    the hand lands on the toy's top on its edge, the wrist bent 0.2 rad off its goal, and the
+    palm stays 5.6 cm above the point: the reach fails.  The IK places the palm's point only,
+    not which way it faces.  Asked for a palm facing down too (``mink.AxisAlignTask``, cost 0.1
+    or 0.05 against the point's 1), it turned the arm up and out (shoulder roll 2.8 rad) and
+    the palm ended 2.5-6 cm off; the side of the toy with the palm facing it was out of the
+    arm's reach (the hand met the side 0.13 m short)."""
 
     def __init__(self, nav: Navigation) -> None:
         self.nav = nav
@@ -562,14 +570,16 @@ class ReachToy:
         self._top = False
         self._via = False
         self._side = 0  # the reaching shoulder: 0 left, 1 right (SHOULDERS)
-        self.over = False
-        """The palm has passed the via point above the toy's near edge (a low toy only)."""
+        self.via = 0
+        """How many of the :data:`VIAS` points on the way to a low toy's top the palm has
+        passed."""
         self.error_log: list[tuple[float, float]] = []
         """(t s, palm-to-aim distance m, as the robot measures it) every tick."""
 
     def _aim(self, reading: Reading) -> np.ndarray | None:
         """The point to touch (start frame of the reach), or None without a mapped toy; while
-        :attr:`over` is False, the via point above the near edge first."""
+        :attr:`via` < :data:`VIAS`, the point on the way (in front of and above the near edge,
+        then above the point)."""
         nav = self.nav
         tr = nav.map.target()
         if tr is None or self.frame is None:
@@ -583,11 +593,13 @@ class ReachToy:
             xy = tr.xy - info.half_width * u
             return to_start(self.frame, np.array([xy[0], xy[1], REACH_Z]))
         assert info.height is not None
-        if not self.over:  # above the near edge, clear of it: the hand does not catch on it
+        on = tr.xy - (info.half_width - REACH_INSET_M) * u
+        if self.via == 0:  # in front of the near edge and above it: the hand does not catch
             xy = tr.xy - (info.half_width + REACH_VIA_BACK_M) * u
             return to_start(self.frame, np.array([xy[0], xy[1], info.height + REACH_VIA_UP_M]))
-        xy = tr.xy - (info.half_width - REACH_INSET_M) * u
-        return to_start(self.frame, np.array([xy[0], xy[1], info.height]))
+        if self.via == 1:  # above the point: the last move is straight down onto it
+            return to_start(self.frame, np.array([on[0], on[1], info.height + REACH_ABOVE_M]))
+        return to_start(self.frame, np.array([on[0], on[1], info.height]))
 
     def start(self, robot: Robot, reading: Reading) -> None:
         if reading.base_pos is None or reading.base_quat is None:
@@ -617,7 +629,7 @@ class ReachToy:
         if reach is None:
             return np.asarray(reading.q, dtype=float)
         aim = self._aim(reading)
-        self._via = self._top and not self.over
+        self._via = self._top and self.via < VIAS
         if aim is None:
             self._out = self._out or "failed: the toy was lost from the map"
         elif float(np.linalg.norm(aim - reach.target)) > 1e-4:
@@ -628,7 +640,7 @@ class ReachToy:
         self.error_log.append((t, err))
         via = self._via
         if reach.phase == "touch" and via and err <= REACH_VIA_TOL_M:
-            self.over = True  # from the next tick: down onto the top
+            self.via += 1  # from the next tick: the next point
         if reach.phase == "touch" and not via:
             if not reach.reachable and self._out is None:
                 self._out = "failed: the toy is out of the arm's reach"
