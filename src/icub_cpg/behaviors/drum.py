@@ -256,11 +256,10 @@ class DrumBehavior:
             self._push()
             return
         if what == REST:
-            nxt = p.beats.next_drum(part, si, j)
             if part in ARMS:  # the next drum's top, unless the other stick plays there
                 dr.goal[ii] = wait_pose(seg.score, p.planner, p.tracker.est, part, j)
-            elif nxt is not None:  # wait at the top of the next drum's stroke (clear of rims)
-                dr.goal[ii] = self._stroke(part, nxt).top
+            elif (nxt := p.beats.next_drum(part, si, j)) is not None:
+                dr.goal[ii] = self._stroke(part, nxt).top  # over the next pedal (clear of rims)
             amp2 = np.maximum(np.abs(dr.mu[ii]), MU_FLOOR)
             dr.mu[ii] = -amp2
             dr.a[ii] = A_NORM / amp2

@@ -131,8 +131,9 @@ class Stroke:
     target: np.ndarray
     error: float
     clearance: float = math.inf
-    """Smallest distance (m) from the arm to the rest of the body at the stroke's top and bottom,
-    the other limbs at their start (``inf`` when the kinematics cannot say)."""
+    """Smallest distance (m, at most ``CLEAR_M``) from the arm to the rest of the body at the
+    stroke's top and where its tip meets the head, the other limbs at their start (``inf``
+    when the kinematics cannot say)."""
 
     @property
     def top(self) -> np.ndarray:
@@ -195,7 +196,7 @@ class StrokePlanner:
             c = math.inf
             if clear is not None:  # at the top and where the tip meets the head (the head
                 # stops the stick: the bottom, 3 cm below it, is never reached)
-                q_head = q_top + top / (top + depth) * (q_bot - q_top)
+                q_head = _at_head(q_top, q_bot, top, depth)
                 c = min(clear.clearance(q, part, CLEAR_M)[0] for q in (q_top, q_head))
             # the first seed whose answer hits the head and keeps clear of the body; else the
             # one that hits it clearest, else the nearest miss
@@ -297,7 +298,7 @@ def wait_pose(
     next drum it plays, unless there it would meet (nearer than :data:`MEET_M`) the other arm
     playing on that beat (:func:`stroke_poses`); then the top of the previous drum's stroke,
     then the start pose, the first that does not meet it or else the clearest.  (An arm asked
-    to wait where the other one plays crossed it: random scores 1, 12, 14, 15.)"""
+    to wait where the other one plays crossed it: random scores 1, 12 and 15, which now pass.)"""
     jn = planner.joints
     start = jn.q_start[jn.idx[jn.part_idx[arm]]]
     nxt, prev = _drum_near(score, arm, beat, 1), _drum_near(score, arm, beat, -1)
@@ -340,8 +341,12 @@ def arm_poses(
 def stroke_poses(s: Stroke) -> tuple[np.ndarray, np.ndarray]:
     """A stroke's top and the pose where its tip meets the head (the head stops the stick
     there: the bottom, :data:`ARM_DEPTH` below, is never reached), the limb's DoFs (rad)."""
-    bottom = s.goal + s.delta
-    return s.top, s.top + ARM_TOP / (ARM_TOP + ARM_DEPTH) * (bottom - s.top)
+    return s.top, _at_head(s.top, s.goal + s.delta, ARM_TOP, ARM_DEPTH)
+
+
+def _at_head(q_top: np.ndarray, q_bot: np.ndarray, top: float, depth: float) -> np.ndarray:
+    """The pose (rad) ``top / (top + depth)`` of the way from a stroke's top to its bottom."""
+    return q_top + top / (top + depth) * (q_bot - q_top)
 
 
 def score_conflicts(
