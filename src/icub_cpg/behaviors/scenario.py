@@ -112,6 +112,7 @@ above the top and 2 cm in front of the toy (issue layout, start seed 21)."""
 VIAS = 2
 """Points on the way to a low toy's top."""
 REACH_VIA_TOL_M = 0.03
+"""A point on the way counts as passed when the measured palm is this close to it (m)."""
 REACH_HOLD_S = 0.3
 """The palm must stay within ``REACH_TOL`` of the point this long (s) for the reach to count."""
 REACH_TIMEOUT_S = 6.0
@@ -568,7 +569,6 @@ class ReachToy:
         self._t0 = 0.0
         self._near_since: float | None = None
         self._top = False
-        self._via = False
         self._side = 0  # the reaching shoulder: 0 left, 1 right (SHOULDERS)
         self.via = 0
         """How many of the :data:`VIAS` points on the way to a low toy's top the palm has
@@ -619,8 +619,6 @@ class ReachToy:
         self.reach = Reach(aim, hand=("left", "right")[self._side], posture="all_fours")
         self.reach.start(robot, reading)
         self._t0 = reading.time
-        if not self.reach.reachable and self.reach.phase != "lift":
-            self._out = "failed: the toy is out of the arm's reach"
 
     def update(self, reading: Reading) -> np.ndarray:
         nav = self.nav
@@ -629,7 +627,7 @@ class ReachToy:
         if reach is None:
             return np.asarray(reading.q, dtype=float)
         aim = self._aim(reading)
-        self._via = self._top and self.via < VIAS
+        via = self._top and self.via < VIAS  # on the way, not at the point yet
         if aim is None:
             self._out = self._out or "failed: the toy was lost from the map"
         elif float(np.linalg.norm(aim - reach.target)) > 1e-4:
@@ -638,7 +636,6 @@ class ReachToy:
         t = reading.time
         err = float(np.linalg.norm(reach.palm(reading) - reach.target))
         self.error_log.append((t, err))
-        via = self._via
         if reach.phase == "touch" and via and err <= REACH_VIA_TOL_M:
             self.via += 1  # from the next tick: the next point
         if reach.phase == "touch" and not via:
