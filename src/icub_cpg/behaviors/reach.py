@@ -92,10 +92,6 @@ answer far from the mark (the palm swept 0.2 m over the floor, tuning seed 0, a 
 the palm)."""
 CORRECTION_DELAY_S = 0.8
 """The correction starts this long after the last phase began (s): the transient is over."""
-TRACK_ITERS = 5
-"""IK iterations per tick while following a target (warm start)."""
-SOLVE_ITERS = 100
-"""IK iterations of a phase's first solve."""
 
 LINE_BISECTIONS = 8
 """Halvings of the shoulder -> target segment when the target is out of reach (1/256 of it)."""
