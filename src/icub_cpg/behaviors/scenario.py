@@ -569,6 +569,7 @@ class ReachToy:
         self._t0 = 0.0
         self._near_since: float | None = None
         self._top = False
+        """The toy is low enough to be touched on its top (set at the start)."""
         self._side = 0  # the reaching shoulder: 0 left, 1 right (SHOULDERS)
         self.via = 0
         """How many of the :data:`VIAS` points on the way to a low toy's top the palm has
@@ -588,11 +589,9 @@ class ReachToy:
         n = float(np.linalg.norm(d))
         u = d / n if n > 1e-9 else np.zeros(2)
         info = nav.catalogue[tr.marker_id]
-        top = info.height is not None and info.height <= REACH_TOP_MAX_M
-        if not top:
+        if not self._top or info.height is None:
             xy = tr.xy - info.half_width * u
             return to_start(self.frame, np.array([xy[0], xy[1], REACH_Z]))
-        assert info.height is not None
         on = tr.xy - (info.half_width - REACH_INSET_M) * u
         if self.via == 0:  # in front of the near edge and above it: the hand does not catch
             xy = tr.xy - (info.half_width + REACH_VIA_BACK_M) * u
