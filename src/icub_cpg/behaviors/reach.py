@@ -78,6 +78,8 @@ LIFT_LOAD = 0.05
 """Largest share of the measured total pad load on the reaching hand at which it may lift."""
 SHIFT_TIMEOUT_S = 1.5
 """Longest wait for the weight to leave the lifted hand (s); then it moves on anyway."""
+RETRACT_TIMEOUT_S = 1.5
+"""Longest wait (s) at the lifted point when the hand goes back (:meth:`Reach.release`)."""
 RAISE_M = 0.05
 """On all fours the palm first goes this far straight up (m): by the arm alone it takes the
 hand's load to 0 % without a fall (``experiments/all_fours_loads.py --raise``, seed 0)."""
@@ -167,12 +169,18 @@ class Reach:
         hand: str = "auto",
         posture: str = "sitting",
         control_dt: float = 0.01,
+        facing: Sequence[float] | None = None,
     ) -> None:
         if hand not in (*HANDS, "auto"):
             raise ValueError(f"hand: expected left, right or auto, got {hand!r}")
         if posture not in ("sitting", "all_fours"):
             raise ValueError(f"posture: expected sitting or all_fours, got {posture!r}")
         self.target = self._checked(target)
+        self.facing: np.ndarray | None = None
+        """Start-frame direction the palm should face while it goes to the target (its pad's
+        outward normal: the palm pressed on a surface faces into it), or None: the point only.
+        On all fours it applies from the touch phase on (the lift keeps the hand as it is)."""
+        self.set_facing(facing)
         self.requested_hand = hand
         self.posture = posture
         self.control_dt = float(control_dt)
@@ -195,6 +203,25 @@ class Reach:
     def set_target(self, target: Sequence[float]) -> None:
         """Move the target (m, start frame); followed from the next tick on."""
         self.target = self._checked(target)
+
+    def set_facing(self, facing: Sequence[float] | None) -> None:
+        """Set :attr:`facing` (any non-zero length; None: the point only)."""
+        if facing is None:
+            self.facing = None
+            return
+        f = np.asarray(facing, dtype=float)
+        n = float(np.linalg.norm(f)) if f.shape == (3,) else math.nan
+        if not (math.isfinite(n) and n > 1e-9):
+            raise ValueError(f"facing: expected a non-zero direction (3 numbers), got {facing!r}")
+        self.facing = f / n
+        self._last_aim = None  # the next tick solves again
+
+    def _normal_root(self) -> np.ndarray | None:
+        """:attr:`facing` in the root frame of the start, or None."""
+        if self.facing is None:
+            return None
+        _, quat = self._base0
+        return _quat_matrix(quat).T @ (self.frame[1] @ self.facing)
 
     # ------------------------------------------------------------------ start
     def start(self, robot: Robot, reading: Reading) -> None:
@@ -266,9 +293,14 @@ class Reach:
         return to_start(self.frame, pos + _quat_matrix(quat) @ p_root)
 
     def _solve_sit(self, hand: str, q0: np.ndarray, aim: np.ndarray,
-                   torso: bool | None = None) -> np.ndarray:  # fmt: skip
+                   torso: bool | None = None, facing: bool = False) -> np.ndarray:  # fmt: skip
+        """The IK answer for ``aim`` (start frame); ``facing``: with :attr:`facing` too."""
         joints = self._sit_joints(hand, torso)
-        return np.asarray(self._ik.solve(self._frames[hand], self._target_root(aim), q0, joints))
+        root = self._target_root(aim)
+        normal = self._normal_root() if facing else None
+        if normal is None:
+            return np.asarray(self._ik.solve(self._frames[hand], root, q0, joints))
+        return np.asarray(self._ik.solve(self._frames[hand], root, q0, joints, normal=normal))
 
     def _closest_on_line(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The IK answer for the farthest point of the segment shoulder -> target that the
@@ -289,7 +321,7 @@ class Reach:
         for _ in range(LINE_BISECTIONS):
             mid = 0.5 * (lo + hi)
             aim = start + mid * (self.target - start)
-            sol = self._solve_sit(hand, best[0] if warm else q, aim, torso=False)
+            sol = self._solve_sit(hand, best[0] if warm else q, aim, torso=False, facing=True)
             if self._sit_error(hand, sol, aim) <= REACH_TOL / 4:
                 lo = mid
                 best = (sol, self._root_to_start(self._kin.point(sol, self._frames[hand])))
@@ -363,7 +395,7 @@ class Reach:
         reach, the farthest point of the segment lifted palm -> mark that it reaches."""
         hand = self.hand or "left"
         q = self._q_ik
-        sol = self._solve_sit(hand, q, self.target, torso=False)
+        sol = self._solve_sit(hand, q, self.target, torso=False, facing=True)
         err = self._sit_error(hand, sol, self.target)
         self._note_reach(self._root_to_start(self._kin.point(sol, self._frames[hand])), err)
         if not self.reachable:
@@ -429,10 +461,56 @@ class Reach:
             self._correction = c
         return goal + self._correction
 
+    def miss(self, aim: Sequence[float], facing: Sequence[float] | None) -> float:
+        """How far (m) the arm's IK answer (the reaching arm alone, from the present answer)
+        leaves the palm from ``aim`` (start frame) with the palm facing ``facing`` (start
+        frame; None: the point only), without moving anything: for choosing a way to face."""
+        hand = self.hand or "left"
+        keep = self.facing
+        self.facing = None if facing is None else np.asarray(facing, float) / float(
+            np.linalg.norm(facing))  # fmt: skip
+        try:
+            a = self._checked(aim)
+            sol = self._solve_sit(hand, self._q_ik, a, torso=False, facing=True)
+            return self._sit_error(hand, sol, a)
+        finally:
+            self.facing = keep
+
+    # ------------------------------------------------------------------ release
+    def release(self, reading: Reading) -> None:
+        """Take the hand back (from the next tick): on all fours first to the point it was
+        lifted to (the arm's IK, the point only: phase ``retract``), then, once there
+        (:data:`SETTLED_RAD`) or after :data:`RETRACT_TIMEOUT_S`, every joint to the posture
+        held at the start (phase ``release``: the palm back on the floor); seated straight to
+        that posture.  All through the primitives' goals, so no target jumps."""
+        self._begin("retract", reading)
+        if self.posture == "all_fours":
+            sol = self._solve_sit(self.hand or "left", self._q_ik, self._lifted, torso=False)
+            self._q_ik = sol
+            self._set_goal(sol, self._sit_joints(self.hand or "left"), restart=True)
+        else:
+            self._home(reading)
+
+    def _home(self, reading: Reading) -> None:
+        assert self.mp is not None
+        self._begin("release", reading)
+        self._goal = self.hold.copy()
+        self.mp.set(goal=self._goal, restart=True)
+
+    @property
+    def released(self) -> bool:
+        """The hand is back: phase ``release`` and the primitives at the start posture."""
+        return self.phase == "release" and self._settled()
+
     # ------------------------------------------------------------------ update
     def update(self, reading: Reading) -> np.ndarray:
         assert self.mp is not None, "start() first"
-        if self.posture == "sitting":
+        if self.phase == "retract":
+            if self._settled() or reading.time - self._phase_t >= RETRACT_TIMEOUT_S:
+                self._home(reading)
+        elif self.phase == "release":
+            pass
+        elif self.posture == "sitting":
             self._update_sitting(reading)
         else:
             self._update_all_fours(reading)
@@ -445,8 +523,7 @@ class Reach:
         if self._last_aim is not None and np.allclose(aim, self._last_aim, rtol=0, atol=1e-6):
             return  # the same aim: the same answer (an unreachable one would drift)
         self._last_aim = aim.copy()
-        sol = np.asarray(self._ik.solve(self._frames[self.hand], self._target_root(aim),
-                                        self._q_ik, self._sit_joints(self.hand)))  # fmt: skip
+        sol = self._solve_sit(self.hand, self._q_ik, aim, facing=True)
         if self._fixed_aim is None:
             palm = self._root_to_start(self._kin.point(sol, self._frames[self.hand]))
             self._note_reach(palm, float(np.linalg.norm(palm - aim)))

@@ -81,9 +81,12 @@ GAZE_TARGET_M = 1.2
 """Closer than this (m) to the mapped toy, the head looks at it instead of scanning."""
 BODY_AHEAD = 0.1
 """The point the planner steers: this far (m) ahead of the root link (the body's middle)."""
-ARRIVE_M = 0.17
+ARRIVE_M = 0.24
 """The crawl stops once the mapped toy's near face is this close (m) to a shoulder (the stop
-coasts a few cm more; the reach distance of ``runs.scenario.REACH_M`` is 0.25 m) ..."""
+coasts a few cm more; the reach distance of ``runs.scenario.REACH_M`` is 0.25 m) ...  Tuning
+layouts 0-15 (``experiments/scenario_tuning.py 0 16``):
+at 0.17 the hands stopped ~2 cm from the toy and 4 of 16 fell sitting down after the reach
+(the hands against the toy while the robot sits back), 3 of 16 succeeded; at 0.24, 10 of 16."""
 BEHIND = math.radians(120.0)
 """A heading error beyond this (rad) is clamped to it (see :class:`CrawlToTarget`)."""
 ARRIVE_BEARING = math.radians(60.0)
@@ -93,28 +96,40 @@ CRAWL_TIMEOUT_S = 110.0
 SEARCH_M = 3.5
 """Until the toy is seen the crawl heads for a point this far (m) straight ahead of its start
 (round the obstacles seen); getting that far without seeing the toy fails the crawl."""
-REACH_TOP_MAX_M = 0.3
-"""A toy at most this tall (m) is touched on its top (the shoulders are ~0.43 m up on all
-fours; the default toy is 0.25 m tall) ..."""
-REACH_INSET_M = 0.04
-"""... this far (m) inside its near edge; ..."""
-REACH_Z = 0.15
-"""... a taller one on its near side at this height (m; the palm then has to face the side)."""
-REACH_VIA_BACK_M = 0.05
-"""On the way to a toy's top the palm first goes this far (m) in front of its near edge ..."""
-REACH_VIA_UP_M = 0.1
-"""... and this far above its top (m) ..."""
-REACH_ABOVE_M = 0.08
-"""... then this far (m) straight above the point, each until within :data:`REACH_VIA_TOL_M`
-(m) of it: the straight way from the floor to the top ran the hand into the toy's side, and
-one point in front of the edge (5 cm, 6 cm up) left the hand hooked on the edge, the palm 3 cm
-above the top and 2 cm in front of the toy (issue layout, start seed 21)."""
-VIAS = 2
-"""Points on the way to a low toy's top."""
+REACH_SIDE_Z = 0.18
+"""The toy is touched on its near side at this height (m; a toy less tall than this plus
+:data:`REACH_BELOW_TOP_M`: that much below its top), the palm facing the way the robot faces
+(its pad's normal along the reach's start heading).  ``experiments/palm_facing.py`` (all
+fours, the arm's 7 joints, the body held; tuning seed 0): a palm facing forward is put within
+2 mm of points 0.2-0.3 m ahead of the shoulder at heights 0.15-0.25 m (1.5-4.6 cm off 0.1-0.15
+m ahead above 0.15 m, 2-4 cm off at 0.1 m high); facing down it misses a 0.25 m top by 1.5-8
+cm.  With the point alone (no facing) the hand landed on the toy's top edge with the palm
+facing up and forwards, 5.6 cm above its point (issue layout, start seed 21)."""
+FACING_BLENDS = (0.0, 0.5, 1.0, 0.25, 0.75)
+"""Ways for the palm to face, tried in this order (:attr:`ReachToy.blend`): the heading, half
+way to the toy, towards the toy, then between.  Issue layout, start seed 21 (the toy ahead and
+to the right of the left shoulder): the heading reaches both points exactly, half way misses
+the one in front by 4.7 cm; tuning layouts 0 and 4 (the toy on the left of the left shoulder):
+the heading misses by 4-5 cm, half way reaches both."""
+REACH_BELOW_TOP_M = 0.03
+"""See :data:`REACH_SIDE_Z`."""
+REACH_VIA_BACK_M = 0.06
+"""The palm first goes this far (m) back from the touch point along the heading, at its height,
+then on to it (issue layout, start seed 21: straight from the lifted palm, 2 cm in front of
+the toy, the hand caught on the toy's corner; 3 cm back, the same; 6 and 9 cm, the palm got
+to the toy)."""
 REACH_VIA_TOL_M = 0.03
 """A point on the way counts as passed when the measured palm is this close to it (m)."""
 REACH_HOLD_S = 0.3
-"""The palm must stay within ``REACH_TOL`` of the point this long (s) for the reach to count."""
+"""The palm must stay within ``REACH_TOL`` of the point, or on the toy (:data:`TOY_TOUCH_N`),
+this long (s) for the reach to count."""
+TOY_TOUCH_N = 5.0
+"""Once past the point in front of the toy, the reaching hand's pad pressed this hard (N) is
+the palm on the toy: the toy is taken as a cylinder round its centre, and a box met on its
+corner stops the palm up to ``half_width * (sqrt 2 - 1)`` (4 cm for the default toy) before
+the point."""
+RELEASE_TIMEOUT_S = 3.0
+"""Longest the hand may take (s) to get back to the floor after touching the toy."""
 REACH_TIMEOUT_S = 6.0
 """The reach phase fails after this long (s): lifting the hand and touching take ~2-3 s."""
 ODOMETRY_SPEED = 0.19
@@ -543,23 +558,15 @@ class StopCrawl:
 class ReachToy:
     """Reach the mapped toy (:class:`~icub_cpg.behaviors.reach.Reach` on all fours) with the
     hand whose shoulder is nearer it, the toy taken as a cylinder of its catalogued half-width
-    round its mapped centre: a toy no taller than :data:`REACH_TOP_MAX_M` is touched on its
-    top, :data:`REACH_INSET_M` inside the edge nearest that shoulder, by way of a point above
-    and in front of that edge (:data:`REACH_VIA_BACK_M`, :data:`REACH_VIA_UP_M`) and one above
-    the point (:data:`REACH_ABOVE_M`); a taller one
-    (or one of unknown height) on that side at :data:`REACH_Z`.  The point follows the map (a
-    toy that moves is followed).  Done once the palm (measured: joint readings through the
-    kinematics, and the base pose) has been within :data:`~icub_cpg.behaviors.reach.REACH_TOL`
-    of that point for :data:`REACH_HOLD_S`; failed when the IK finds the point out of the arm's
-    reach, the toy leaves the map, or after :data:`REACH_TIMEOUT_S`.
-
-    Measured (issue layout, start seed 21, from all fours): the palm comes over the point but
-    the hand lands on the toy's top on its edge, the wrist bent 0.2 rad off its goal, and the
-    palm stays 5.6 cm above the point: the reach fails.  The IK places the palm's point only,
-    not which way it faces.  Asked for a palm facing down too (``mink.AxisAlignTask``, cost 0.1
-    or 0.05 against the point's 1), it turned the arm up and out (shoulder roll 2.8 rad) and
-    the palm ended 2.5-6 cm off; the side of the toy with the palm facing it was out of the
-    arm's reach (the hand met the side 0.13 m short)."""
+    round its mapped centre: the palm touches its near side at :data:`REACH_SIDE_Z`, facing
+    the way the robot faces, by way of a point :data:`REACH_VIA_BACK_M` in front (passed when within
+    :data:`REACH_VIA_TOL_M`).  The point follows the map (a toy that moves is followed).  Done
+    once the palm (measured: joint readings through the kinematics, and the base pose) has been
+    within :data:`~icub_cpg.behaviors.reach.REACH_TOL` of the touch point for
+    :data:`REACH_HOLD_S`, or its pad has felt the toy (:data:`TOY_TOUCH_N`) that long, and the
+    hand is back on the floor (:meth:`~icub_cpg.behaviors.reach.Reach.release`, at most
+    :data:`RELEASE_TIMEOUT_S`); failed when the IK finds the point out of the arm's reach, the toy
+    leaves the map, or after :data:`REACH_TIMEOUT_S`."""
 
     def __init__(self, nav: Navigation) -> None:
         self.nav = nav
@@ -568,37 +575,39 @@ class ReachToy:
         self._out: str | None = None
         self._t0 = 0.0
         self._near_since: float | None = None
-        self._top = False
-        """The toy is low enough to be touched on its top (set at the start)."""
         self._side = 0  # the reaching shoulder: 0 left, 1 right (SHOULDERS)
         self.via = 0
-        """How many of the :data:`VIAS` points on the way to a low toy's top the palm has
-        passed."""
+        """1 once the palm has passed the point in front of the toy (:data:`REACH_VIA_BACK_M`)."""
+        self.blend = 0.0
+        """Which way the palm faces: the heading (0), the way from the shoulder to the toy (1),
+        or a mix (:data:`FACING_BLENDS`, chosen at the start)."""
+        self.touched_at: float | None = None
+        """When the palm was found on the toy (s); the hand then goes back to the floor."""
         self.error_log: list[tuple[float, float]] = []
         """(t s, palm-to-aim distance m, as the robot measures it) every tick."""
 
-    def _aim(self, reading: Reading) -> np.ndarray | None:
-        """The point to touch (start frame of the reach), or None without a mapped toy; while
-        :attr:`via` < :data:`VIAS`, the point on the way (in front of and above the near edge,
-        then above the point)."""
+    def _aim(self, reading: Reading) -> tuple[np.ndarray, np.ndarray] | None:
+        """The point to touch and the way the palm faces (start frame of the reach), or None
+        without a mapped toy; until :attr:`via` is 1, the point in front of it."""
         nav = self.nav
         tr = nav.map.target()
         if tr is None or self.frame is None:
             return None
         d = tr.xy - nav.shoulders(reading)[self._side]
         n = float(np.linalg.norm(d))
-        u = d / n if n > 1e-9 else np.zeros(2)
+        u = d / n if n > 1e-9 else np.array([1.0, 0.0])
         info = nav.catalogue[tr.marker_id]
-        if not self._top or info.height is None:
-            xy = tr.xy - info.half_width * u
-            return to_start(self.frame, np.array([xy[0], xy[1], REACH_Z]))
-        on = tr.xy - (info.half_width - REACH_INSET_M) * u
-        if self.via == 0:  # in front of the near edge and above it: the hand does not catch
-            xy = tr.xy - (info.half_width + REACH_VIA_BACK_M) * u
-            return to_start(self.frame, np.array([xy[0], xy[1], info.height + REACH_VIA_UP_M]))
-        if self.via == 1:  # above the point: the last move is straight down onto it
-            return to_start(self.frame, np.array([on[0], on[1], info.height + REACH_ABOVE_M]))
-        return to_start(self.frame, np.array([on[0], on[1], info.height]))
+        z = REACH_SIDE_Z
+        if info.height is not None:
+            z = min(z, info.height - REACH_BELOW_TOP_M)
+        rot = self.frame[1]
+        b = self.blend  # from the heading (0) to the way to the toy (1)
+        face = (1.0 - b) * rot[:2, 0] + b * u
+        face /= max(float(np.linalg.norm(face)), 1e-9)
+        back = REACH_VIA_BACK_M if self.via == 0 else 0.0
+        xy = tr.xy - info.half_width * u - back * face
+        return (to_start(self.frame, np.array([xy[0], xy[1], z])),
+                rot.T @ np.array([face[0], face[1], 0.0]))  # fmt: skip
 
     def start(self, robot: Robot, reading: Reading) -> None:
         if reading.base_pos is None or reading.base_quat is None:
@@ -606,8 +615,6 @@ class ReachToy:
             return
         self.frame = start_frame(reading.base_pos, reading.base_quat)
         tr = self.nav.map.target()
-        h = None if tr is None else self.nav.catalogue[tr.marker_id].height
-        self._top = h is not None and h <= REACH_TOP_MAX_M
         if tr is not None:  # the hand on the toy's side
             gaps = [float(np.linalg.norm(tr.xy - sh)) for sh in self.nav.shoulders(reading)]
             self._side = int(np.argmin(gaps))
@@ -615,9 +622,39 @@ class ReachToy:
         if aim is None:
             self._out = "failed: the toy is not on the map"
             return
-        self.reach = Reach(aim, hand=("left", "right")[self._side], posture="all_fours")
+        self.reach = Reach(aim[0], hand=("left", "right")[self._side], posture="all_fours",
+                           facing=aim[1])  # fmt: skip
         self.reach.start(robot, reading)
+        self._choose_facing(reading)
         self._t0 = reading.time
+
+    def _choose_facing(self, reading: Reading) -> None:
+        """The first of :data:`FACING_BLENDS` whose IK answers reach both the point in front
+        and the touch point within half the tolerance; else the one that misses least."""
+        reach = self.reach
+        assert reach is not None
+        best: tuple[float, float] | None = None
+        for b in FACING_BLENDS:
+            self.blend = b
+            misses = []
+            for via in (0, 1):
+                self.via = via
+                aim = self._aim(reading)
+                if aim is None:
+                    return
+                misses.append(reach.miss(aim[0], aim[1]))
+            self.via = 0
+            worst = max(misses)
+            if best is None or worst < best[0]:
+                best = (worst, b)
+            if worst <= REACH_TOL / 2:
+                break
+        assert best is not None
+        self.blend = best[1]
+        aim = self._aim(reading)
+        if aim is not None:
+            reach.set_target(aim[0])
+            reach.set_facing(aim[1])
 
     def update(self, reading: Reading) -> np.ndarray:
         nav = self.nav
@@ -626,11 +663,13 @@ class ReachToy:
         if reach is None:
             return np.asarray(reading.q, dtype=float)
         aim = self._aim(reading)
-        via = self._top and self.via < VIAS  # on the way, not at the point yet
+        via = self.via == 0  # on the way, not at the point yet
         if aim is None:
             self._out = self._out or "failed: the toy was lost from the map"
-        elif float(np.linalg.norm(aim - reach.target)) > 1e-4:
-            reach.set_target(aim)
+        elif float(np.linalg.norm(aim[0] - reach.target)) > 1e-4:
+            reach.set_target(aim[0])
+            if reach.facing is None or float(np.linalg.norm(aim[1] - reach.facing)) > 1e-3:
+                reach.set_facing(aim[1])
         targets = reach.update(reading)
         t = reading.time
         err = float(np.linalg.norm(reach.palm(reading) - reach.target))
@@ -640,13 +679,18 @@ class ReachToy:
         if reach.phase == "touch" and not via:
             if not reach.reachable and self._out is None:
                 self._out = "failed: the toy is out of the arm's reach"
-            if err <= REACH_TOL:
+            felt = reading.touch.get(f"{reach.hand}_arm", 0.0) >= TOY_TOUCH_N
+            if err <= REACH_TOL or felt:
                 self._near_since = t if self._near_since is None else self._near_since
                 if t - self._near_since >= REACH_HOLD_S and self._out is None:
-                    self._out = "done"
+                    self.touched_at = t
+                    reach.release(reading)  # the hand back on the floor, then done
             else:
                 self._near_since = None
-        if t - self._t0 > REACH_TIMEOUT_S and self._out is None:
+        if self.touched_at is not None:
+            if (reach.released or t - self.touched_at >= RELEASE_TIMEOUT_S) and self._out is None:
+                self._out = "done"
+        elif t - self._t0 > REACH_TIMEOUT_S and self._out is None:
             self._out = (f"failed: the palm not within {REACH_TOL * 100:g} cm in "
                          f"{REACH_TIMEOUT_S:g} s")  # fmt: skip
         yaw = nav.yaw_to_target(reading)

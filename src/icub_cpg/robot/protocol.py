@@ -71,10 +71,17 @@ class InverseKinematics(Protocol):
         ...
 
     def solve(
-        self, frame: str, target: np.ndarray, q0: np.ndarray, joints: Sequence[str]
+        self,
+        frame: str,
+        target: np.ndarray,
+        q0: np.ndarray,
+        joints: Sequence[str],
+        normal: np.ndarray | None = None,
     ) -> np.ndarray:
         """Joint angles (every joint; those not in ``joints`` keep their ``q0`` value) that put
-        ``frame``'s origin at ``target`` (root frame, m), or as close as the limits allow."""
+        ``frame``'s origin at ``target`` (root frame, m), or as close as the limits allow; with
+        ``normal`` (a root-frame direction), ``frame``'s z axis is also turned towards it as far
+        as the point allows (a palm facing the surface it touches)."""
         ...
 
 

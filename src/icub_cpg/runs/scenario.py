@@ -21,7 +21,14 @@ import numpy as np
 
 from icub_cpg.behaviors.crawl import CrawlParams
 from icub_cpg.behaviors.episode import Episode, run_episode
-from icub_cpg.behaviors.scenario import PHASES, Navigation, Sequencer, navigation_phases
+from icub_cpg.behaviors.reach import REACH_TOL
+from icub_cpg.behaviors.scenario import (
+    PHASES,
+    Navigation,
+    ReachToy,
+    Sequencer,
+    navigation_phases,
+)
 from icub_cpg.perception.room import ObjectInfo
 from icub_cpg.robot.protocol import Reading, Robot
 from icub_cpg.robot.safety import SafeRobot
@@ -40,7 +47,7 @@ REACH_M = 0.25
 (m) of a shoulder, ahead of the shoulders (the iCub's arm, shoulder to palm, is ~0.3 m)."""
 MAX_S = 130.0
 """Longest run (s of simulated time): the crawl phase's own timeout is 110 s."""
-PALMS = ("l_hand", "r_hand")
+HANDS = ("left", "right")
 SHOULDER_BODIES = ("l_shoulder_1", "r_shoulder_1")
 
 
@@ -122,6 +129,15 @@ def run_scenario(
             return lambda reading: "phases over" if seq.finished else None
 
     stopped: dict[str, np.ndarray] = {}  # the shoulders when the crawl has stopped (metrics)
+    toy_half = np.array(lay.target.size) / 2
+    touch = {"palm_to_toy": math.inf}  # the nearer palm to the toy when the touch is felt
+    reach_phase = dict(phases)["reach"]
+    assert isinstance(reach_phase, ReachToy)
+
+    def palm_to_toy() -> float:
+        c = object_positions(robot, names[:1])[names[0]]
+        centre = np.array([c[0], c[1], toy_half[2]])
+        return min(_box_distance(robot.palm_position(h), centre, toy_half) for h in HANDS)
 
     def on_tick(reading: Reading) -> None:
         while pending and reading.time >= pending[0][0]:
@@ -129,6 +145,8 @@ def run_scenario(
             move_object(robot, by_id[mid], x, y)
         if not stopped and (seq.current == "reach" or seq.finished):
             stopped.update({b: body_point(robot, b)[:2] for b in SHOULDER_BODIES})
+        if seq.current == "reach" and reach_phase.touched_at is None:
+            touch["palm_to_toy"] = palm_to_toy()  # until the robot says it touched the toy
 
     class PhaseFall:
         name = CRAWL_FALL.name
@@ -155,10 +173,9 @@ def run_scenario(
     # the metrics, from the physics
     toy = lay.target
     toy_c = truth[toy.marker_id]
-    toy_half = np.array(toy.size) / 2
-    toy_c3 = np.array([toy_c[0], toy_c[1], toy_half[2]])
-    palms = [body_point(robot, b) for b in PALMS]
-    final = min(_box_distance(p, toy_c3, toy_half) for p in palms)
+    final = touch["palm_to_toy"]
+    if not math.isfinite(final):  # the reach never started: the palms now
+        final = palm_to_toy()
     psi = nav.pose(ep.last)[2] if ep.last is not None else 0.0
     fwd = np.array([math.cos(psi), math.sin(psi)])
     reach = []
@@ -175,7 +192,7 @@ def run_scenario(
     reach_rec = seq.records[PHASES.index("reach")]
     sit_rec = seq.records[PHASES.index("sit")]
     seated = sit_rec.status == "done"
-    reached = reach_rec.status == "done"
+    reached = reach_rec.status == "done" and final <= REACH_TOL  # the physics agrees
     warnings = []
     if not errors:
         warnings.append("map_error_m: no object was mapped")

@@ -33,6 +33,7 @@ with joint clipping; every other joint stays in ``DRUM_POSTURE``.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 
@@ -112,6 +113,19 @@ def frame_of(model: mujoco.MjModel, name: str) -> str:
     raise ValueError(f"frame: no site, geom or body called {name!r}")
 
 
+NORMAL_TOL_RAD = 0.01
+"""A solve with a ``normal`` stops early only once the frame's z axis is this close (rad) to it."""
+NORMAL_ITERS = 200
+"""Iterations a solve with a ``normal`` may take at least (the axis task slows the point's
+convergence: 60 left a palm turned to face a toy 8 cm from its point)."""
+
+
+def _z_axis(data: mujoco.MjData, kind: str, frame: str) -> np.ndarray:
+    """World z axis of a site, geom or body ``frame`` in ``data``."""
+    xmat = {"site": data.site, "geom": data.geom, "body": data.body}[kind](frame).xmat
+    return np.asarray(xmat).reshape(3, 3)[:, 2].copy()
+
+
 class PointIK:
     """Position IK of one point of the body, moving only some joints (see the module docstring)."""
 
@@ -122,6 +136,7 @@ class PointIK:
         posture_cost: float = 1e-3,
         limit_margin: float = 0.02,
         damping: float = 1e-6,
+        normal_cost: float = 0.3,
     ) -> None:
         self.model = model
         self.dt = float(dt)
@@ -132,6 +147,8 @@ class PointIK:
         self.limit_margin = float(limit_margin)
         self._tasks: dict[str, mink.FrameTask] = {}
         self._freeze: dict[tuple[int, ...], mink.DofFreezingTask] = {}
+        self.normal_cost = float(normal_cost)
+        self._axes: dict[str, mink.AxisAlignTask] = {}
 
     def _task(self, frame: str) -> mink.FrameTask:
         task = self._tasks.get(frame)
@@ -163,6 +180,16 @@ class PointIK:
             return data.geom(frame).xpos.copy()
         return data.body(frame).xpos.copy()
 
+    def _facing(self, frame: str, normal: np.ndarray) -> mink.AxisAlignTask:
+        task = self._axes.get(frame)
+        if task is None:
+            task = self._axes[frame] = mink.AxisAlignTask(
+                frame, frame_of(self.model, frame), axis=(0.0, 0.0, 1.0),
+                cost=self.normal_cost, gain=1.0, lm_damping=1.0,
+            )  # fmt: skip
+        task.set_target(normal)
+        return task
+
     def solve(
         self,
         frame: str,
@@ -171,11 +198,22 @@ class PointIK:
         joints: Sequence[str],
         iters: int = 60,
         tol: float = 2e-4,
+        normal: np.ndarray | None = None,
     ) -> IKResult:
-        """Move ``joints`` from ``qpos0`` so that ``frame`` reaches ``target`` (world, m)."""
+        """Move ``joints`` from ``qpos0`` so that ``frame`` reaches ``target`` (world, m); with
+        ``normal`` (a world direction), ``frame``'s z axis is also turned towards it
+        (``mink.AxisAlignTask``, cost :attr:`normal_cost`: the point still comes first), and
+        the loop runs its ``iters`` unless the point is within ``tol`` and the axis within
+        :data:`NORMAL_TOL_RAD`."""
         target = np.asarray(target, dtype=float)
         if target.shape != (3,) or not np.all(np.isfinite(target)):
             raise ValueError(f"target: expected 3 finite coordinates, got {target!r}")
+        if normal is not None:
+            normal = np.asarray(normal, dtype=float)
+            size = float(np.linalg.norm(normal)) if normal.shape == (3,) else 0.0
+            if not (math.isfinite(size) and size > 1e-9):
+                raise ValueError(f"normal: expected a non-zero 3-vector, got {normal!r}")
+            normal = normal / size
         if not joints:
             raise ValueError("joints: expected at least one joint name")
         q0 = np.asarray(qpos0, dtype=float).copy()
@@ -190,9 +228,22 @@ class PointIK:
         self.posture.set_target(q0)
         constraints = [self._frozen(dofs)]
         tasks = [task, self.posture]
+        if normal is not None:
+            tasks.append(self._facing(frame, normal))
+
+        def done() -> bool:
+            if err > tol:
+                return False
+            if normal is None:
+                return True
+            z = _z_axis(self.configuration.data, frame_of(self.model, frame), frame)
+            return float(np.arccos(np.clip(z @ normal, -1.0, 1.0))) <= NORMAL_TOL_RAD
+
         err = float(np.linalg.norm(self.point(frame) - target))
         it = 0
-        while it < iters and err > tol:
+        if normal is not None:
+            iters = max(iters, NORMAL_ITERS)
+        while it < iters and not done():
             v = mink.solve_ik(
                 self.configuration, tasks, self.dt, "daqp", damping=self.damping,
                 limits=self.limits, constraints=constraints,

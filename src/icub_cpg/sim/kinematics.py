@@ -142,10 +142,12 @@ class SimKinematics:
         q0: np.ndarray,
         joints: Sequence[str],
         tol: float = 2e-4,
+        normal: np.ndarray | None = None,
     ) -> np.ndarray:
         """Joint angles (all joints, ``q0`` except ``joints``) putting ``frame`` at ``target``
         (root frame, m), by :class:`icub_cpg.sim.ik.PointIK` (mink); the closest reachable point
-        within the joint limits when ``target`` is out of reach."""
+        within the joint limits when ``target`` is out of reach.  ``normal`` (root frame): the
+        direction ``frame``'s z axis should point in (a palm facing a surface)."""
         from icub_cpg.sim.ik import PointIK
 
         if self._ik is None:
@@ -156,7 +158,8 @@ class SimKinematics:
         self._posed = None
         R, p = self._xmat[self._root], self._xpos[self._root]
         world = p + R @ np.asarray(target, dtype=float)
-        res = self._ik.solve(frame, world, d.qpos.copy(), joints, tol=tol)
+        wn = None if normal is None else R @ np.asarray(normal, dtype=float)
+        res = self._ik.solve(frame, world, d.qpos.copy(), joints, tol=tol, normal=wn)
         self.last_error = res.error
         return res.qpos[self.qpos_adr].copy()
 
