@@ -129,12 +129,16 @@ def write(rows: list[dict[str, Any]], n: int) -> None:
         f"(n = {n}); the runs are in `scenario.json`.",
         f"Random layouts: layout seeds {LAYOUT_SEED0}-{LAYOUT_SEED0 + n - 1}, start seeds "
         f"{START_SEED0}-{START_SEED0 + n - 1} (held out); randomized physics: draws "
-        f"1000-{999 + n}.  The example layouts: start seeds {START_SEED0}-{START_SEED0 + 2}.",
+        f"1000-{999 + n}.  The example layouts: start seeds {START_SEED0}-{START_SEED0 + 2} "
+        "(the issue's room with start seed 21 was looked at while the reach was made: "
+        "`behaviors.scenario.FACING_BLENDS`; the random layouts and draws were not).",
         "",
         "Every run starts sitting: the side-sit transition onto all fours is its first phase.  "
-        "`success` needs the reach (tried after the stop: `reached`) and the sitting down after "
-        "it; palm to toy: `final_distance_m` (the nearer hand's body to the toy's box, from "
-        "the physics) of the runs that arrived; `arrived`: the robot got onto "
+        "`success` needs the reach (tried after the stop: `reached`: the robot found its palm "
+        "on the toy and, from the physics, the palm was within 2 cm of the toy's box then) and "
+        "the sitting down after it, without a fall; palm to toy: `final_distance_m` (the nearer "
+        "palm site to the toy's box, from the physics, when the reach found the palm on the toy "
+        "or ended) of the runs that arrived; `arrived`: the robot got onto "
         "all fours, the crawl stopped, not fallen, with the toy's footprint within 0.25 m of a "
         "shoulder and ahead of it (from the physics).  Collisions: robot-obstacle contact "
         "events from the physics; toy contacts (the hands touching the toy) are counted apart. "
@@ -156,13 +160,14 @@ def write(rows: list[dict[str, Any]], n: int) -> None:
             f"{_fmt(s['realtime_median'])} | {s['toy_contact_runs']} |"
         )
     lines += ["", "## Every run", "",
-              "| runs | layout | seed | obstacles | arrived | collisions | fell | time (s) "
-              "| map error (m) | failure |",
-              "|---|---|---|---|---|---|---|---|---|---|"]  # fmt: skip
+              "| runs | layout | seed | obstacles | arrived | reached | success | palm to toy (m) "
+              "| collisions | fell | time (s) | map error (m) | failure |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]  # fmt: skip
     for r in rows:
         lay = r["layout_file"] or r["layout_seed"]
         lines.append(
             f"| {r['label']} | {lay} | {r['seed']} | {r['obstacles']} | {r['arrived']} | "
+            f"{r['reached']} | {r['success']} | {_fmt(r['final_distance_m'])} | "
             f"{r['collisions']} | {r['fell']} | {_fmt(r['time_s'])} | "
             f"{_fmt(r['map_error_m'])} | {r['failure'] or ''} |"
         )
