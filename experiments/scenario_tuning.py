@@ -29,7 +29,7 @@ def job(s: int) -> tuple:
     return (s, res["arrived"], res["reached"], res["success"],
             round(res["final_distance_m"], 3), res["collisions"], res["failure"],
             round(res["time_s"], 1), lay.target.pos, seen_t,
-            (round(p[-1][1], 2), round(p[-1][2], 2)))  # fmt: skip
+            (round(p[-1][1], 2), round(p[-1][2], 2)) if p else None)  # fmt: skip
 
 
 if __name__ == "__main__":
