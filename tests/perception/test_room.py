@@ -83,3 +83,17 @@ def test_sightings_in_sim_are_centimetre_accurate() -> None:
         r.close()
     assert max(errors) < 0.08, errors  # mostly along the ray, ~3 % of the range
     assert errors[0] < 0.03, errors
+
+
+def test_the_faces_angle_comes_from_any_face_seen() -> None:
+    # a box turned 0.3 rad: plates on three of its faces, 90 deg apart, all give its yaw
+    import math
+
+    m = ObjectMap({1: ObjectInfo(1, "target", 0.1, 0.1)})
+    m.update(0.0, [Seen(1, np.array([1.0, 0.0]), 1.0)])
+    assert m.tracks[1].face_angle() is None  # no plate normal given
+    for k, a in enumerate((0.3, 0.3 + math.pi / 2, 0.3 - math.pi, 0.3 + math.pi / 2)):
+        n = np.array([math.cos(a), math.sin(a)])
+        m.update(0.2 * (k + 1), [Seen(1, np.array([1.0, 0.0]), 1.0, n)])
+    angle = m.tracks[1].face_angle()
+    assert angle is not None and abs(angle - 0.3) < 1e-9

@@ -106,11 +106,18 @@ m ahead above 0.15 m, 2-4 cm off at 0.1 m high); facing down it misses a 0.25 m 
 cm.  With the point alone (no facing) the hand landed on the toy's top edge with the palm
 facing up and forwards, 5.6 cm above its point (issue layout, start seed 21)."""
 FACING_BLENDS = (0.0, 0.5, 1.0, 0.25, 0.75)
-"""Ways for the palm to face, tried in this order (:attr:`ReachToy.blend`): the heading, half
-way to the toy, towards the toy, then between.  Issue layout, start seed 21 (the toy ahead and
-to the right of the left shoulder): the heading reaches both points exactly, half way misses
-the one in front by 4.7 cm; tuning layouts 0 and 4 (the toy on the left of the left shoulder):
-the heading misses by 4-5 cm, half way reaches both."""
+"""Ways for the palm to face when the toy's faces are not known or the arm cannot face the
+one turned to it, tried in this order (:attr:`ReachToy.blend`): the heading, half way to the
+toy, towards the toy, then between (the toy then a cylinder).  With the face first (tuning
+rooms 0-15, ``experiments/scenario_tuning.py 0 16``): 11 of 16 succeed and the palm ends
+1-7 mm from the box where it is found on it, against 10 of 16 and 2-28 mm with these alone.
+Issue layout, start seed 21 (the toy ahead and to the right of the left shoulder): the
+heading reaches both points exactly, half way misses the one in front by 4.7 cm; tuning
+layouts 0 and 4 (the toy on the left of the left shoulder): the heading misses by 4-5 cm,
+half way reaches both."""
+REACH_FACE_EDGE_M = 0.04
+"""On a face of the toy the palm's centre keeps this far (m) from the face's side edges (the
+pad is 5 x 8 cm)."""
 REACH_BELOW_TOP_M = 0.03
 """See :data:`REACH_SIDE_Z`."""
 REACH_VIA_BACK_M = 0.06
@@ -557,9 +564,11 @@ class StopCrawl:
 
 class ReachToy:
     """Reach the mapped toy (:class:`~icub_cpg.behaviors.reach.Reach` on all fours) with the
-    hand whose shoulder is nearer it, the toy taken as a cylinder of its catalogued half-width
-    round its mapped centre: the palm touches its near side at :data:`REACH_SIDE_Z`, facing
-    the way the robot faces, by way of a point :data:`REACH_VIA_BACK_M` in front (passed when within
+    hand whose shoulder is nearer it: the palm touches, at :data:`REACH_SIDE_Z`, the face of
+    the toy turned towards that shoulder (its angle from the marker plates seen), facing into
+    it; if the arm cannot, the toy is taken as a cylinder of its catalogued half-width round
+    its mapped centre and the palm faces the heading or the toy (:data:`FACING_BLENDS`).  By
+    way of a point :data:`REACH_VIA_BACK_M` back (passed when within
     :data:`REACH_VIA_TOL_M`).  The point follows the map (a toy that moves is followed).  Done
     once the palm (measured: joint readings through the kinematics, and the base pose) has been
     within :data:`~icub_cpg.behaviors.reach.REACH_TOL` of the touch point for
@@ -578,9 +587,11 @@ class ReachToy:
         self._side = 0  # the reaching shoulder: 0 left, 1 right (SHOULDERS)
         self.via = 0
         """1 once the palm has passed the point in front of the toy (:data:`REACH_VIA_BACK_M`)."""
-        self.blend = 0.0
-        """Which way the palm faces: the heading (0), the way from the shoulder to the toy (1),
-        or a mix (:data:`FACING_BLENDS`, chosen at the start)."""
+        self.blend: float | None = None
+        """Which way the palm faces: None, into the toy's face turned towards the shoulder (the
+        face seen: :meth:`~icub_cpg.perception.room.Track.face_angle`); else the toy taken as
+        a cylinder and the palm facing the heading (0), the way from the shoulder to the toy
+        (1) or a mix (:data:`FACING_BLENDS`).  Chosen at the start."""
         self.touched_at: float | None = None
         """When the palm was found on the toy (s); the hand then goes back to the floor."""
         self.error_log: list[tuple[float, float]] = []
@@ -593,19 +604,33 @@ class ReachToy:
         tr = nav.map.target()
         if tr is None or self.frame is None:
             return None
-        d = tr.xy - nav.shoulders(reading)[self._side]
+        sh = nav.shoulders(reading)[self._side]
+        d = tr.xy - sh
         n = float(np.linalg.norm(d))
         u = d / n if n > 1e-9 else np.array([1.0, 0.0])
         info = nav.catalogue[tr.marker_id]
+        hw = info.half_width
         z = REACH_SIDE_Z
         if info.height is not None:
             z = min(z, info.height - REACH_BELOW_TOP_M)
         rot = self.frame[1]
-        b = self.blend  # from the heading (0) to the way to the toy (1)
-        face = (1.0 - b) * rot[:2, 0] + b * u
-        face /= max(float(np.linalg.norm(face)), 1e-9)
+        b = self.blend
+        angle = tr.face_angle()
+        if b is None and angle is not None:  # the box's face turned towards the shoulder
+            normals = [np.array([math.cos(angle + k * math.pi / 2),
+                                 math.sin(angle + k * math.pi / 2)]) for k in range(4)]  # fmt: skip
+            out = max(normals, key=lambda v: float(v @ (sh - tr.xy)))
+            along = np.array([-out[1], out[0]])
+            lim = max(hw - REACH_FACE_EDGE_M, 0.0)
+            point = tr.xy + hw * out + float(np.clip((sh - tr.xy) @ along, -lim, lim)) * along
+            face = -out
+        else:  # the toy as a cylinder; from the heading (0) to the way to the toy (1)
+            b = 0.0 if b is None else b
+            face = (1.0 - b) * rot[:2, 0] + b * u
+            face /= max(float(np.linalg.norm(face)), 1e-9)
+            point = tr.xy - hw * u
         back = REACH_VIA_BACK_M if self.via == 0 else 0.0
-        xy = tr.xy - info.half_width * u - back * face
+        xy = point - back * face
         return (to_start(self.frame, np.array([xy[0], xy[1], z])),
                 rot.T @ np.array([face[0], face[1], 0.0]))  # fmt: skip
 
@@ -633,8 +658,10 @@ class ReachToy:
         and the touch point within half the tolerance; else the one that misses least."""
         reach = self.reach
         assert reach is not None
-        best: tuple[float, float] | None = None
-        for b in FACING_BLENDS:
+        best: tuple[float, float | None] | None = None
+        tr = self.nav.map.target()
+        faces = tr is not None and tr.face_angle() is not None
+        for b in ((None,) if faces else ()) + FACING_BLENDS:
             self.blend = b
             misses = []
             for via in (0, 1):

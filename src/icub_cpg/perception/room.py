@@ -89,11 +89,14 @@ def root_to_map(base_pos: np.ndarray, base_quat: np.ndarray, p: np.ndarray) -> n
 
 @dataclass(frozen=True)
 class Seen:
-    """One object seen in one image: its centre (x, y) in the map frame (m), the range (m)."""
+    """One object seen in one image: its centre (x, y) in the map frame (m), the range (m),
+    and the outward normal (unit x, y, map frame) of the plate it was seen by (None: not
+    known)."""
 
     marker_id: int
     xy: np.ndarray
     distance: float
+    normal: np.ndarray | None = None
 
 
 class RoomSighter:
@@ -132,7 +135,7 @@ class RoomSighter:
             xy = c[:2] - nh * (info.half_width + 0.004)  # plates stand 4 mm out
             d = float(np.linalg.norm(t))
             if mid not in best or d < best[mid].distance:
-                best[mid] = Seen(mid, xy, d)
+                best[mid] = Seen(mid, xy, d, nh.copy())
         return list(best.values())
 
     def should_see(
@@ -164,6 +167,24 @@ class Track:
     seen: int = 1
     misses: int = 0
     pending: list[np.ndarray] = field(default_factory=list)
+    faces: np.ndarray = field(default_factory=lambda: np.zeros(2))
+    """Weighted sum of (cos 4a, sin 4a) over the plate normals ``a`` seen: a box's faces are
+    90 deg apart, so 4a is the same angle for all of them (:meth:`face_angle`)."""
+
+    def face_angle(self) -> float | None:
+        """The angle (rad, in [-pi/4, pi/4)) of the object's faces' normals in the map frame,
+        modulo 90 deg (the box's yaw), from the plates seen; None before any was seen."""
+        if float(np.linalg.norm(self.faces)) < 1e-12:
+            return None
+        return math.atan2(self.faces[1], self.faces[0]) / 4.0
+
+
+def _face_vote(s: Seen, w: float) -> np.ndarray:
+    """``w`` (cos 4a, sin 4a) for a sighting whose plate normal has angle ``a`` (0 without)."""
+    if s.normal is None:
+        return np.zeros(2)
+    a = math.atan2(float(s.normal[1]), float(s.normal[0]))
+    return w * np.array([math.cos(4.0 * a), math.sin(4.0 * a)])
 
 
 class ObjectMap:
@@ -193,7 +214,8 @@ class ObjectMap:
             tr = self.tracks.get(s.marker_id)
             if tr is None:
                 kind = self.catalogue[s.marker_id].kind
-                self.tracks[s.marker_id] = Track(s.marker_id, kind, s.xy.copy(), w, t)
+                tr = self.tracks[s.marker_id] = Track(s.marker_id, kind, s.xy.copy(), w, t)
+                tr.faces = _face_vote(s, w)
                 continue
             tr.misses = 0
             if np.linalg.norm(s.xy - tr.xy) > JUMP_M:  # an outlier or a moved object
@@ -202,10 +224,12 @@ class ObjectMap:
                 if len(tr.pending) >= JUMP_AGREE:
                     tr.xy = np.mean(tr.pending, axis=0)
                     tr.weight, tr.pending = w, []
+                    tr.faces = _face_vote(s, w)  # a moved object may have turned
                     tr.last_seen = t
                 continue
             tr.pending = []
             tr.xy = (tr.weight * tr.xy + w * s.xy) / (tr.weight + w)
+            tr.faces = tr.faces + _face_vote(s, w)
             tr.weight += w
             tr.last_seen = t
             tr.seen += 1
