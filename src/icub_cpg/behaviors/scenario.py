@@ -98,8 +98,8 @@ SEARCH_M = 3.5
 (round the obstacles seen); getting that far without seeing the toy fails the crawl."""
 REACH_SIDE_Z = 0.18
 """The toy is touched on its near side at this height (m; a toy less tall than this plus
-:data:`REACH_BELOW_TOP_M`: that much below its top), the palm facing the way the robot faces
-(its pad's normal along the reach's start heading).  ``experiments/palm_facing.py`` (all
+:data:`REACH_BELOW_TOP_M`: that much below its top), the palm facing as :attr:`ReachToy.blend`
+says.  ``experiments/palm_facing.py`` (all
 fours, the arm's 7 joints, the body held; tuning seed 0): a palm facing forward is put within
 2 mm of points 0.2-0.3 m ahead of the shoulder at heights 0.15-0.25 m (1.5-4.6 cm off 0.1-0.15
 m ahead above 0.15 m, 2-4 cm off at 0.1 m high); facing down it misses a 0.25 m top by 1.5-8
@@ -121,8 +121,8 @@ pad is 5 x 8 cm)."""
 REACH_BELOW_TOP_M = 0.03
 """See :data:`REACH_SIDE_Z`."""
 REACH_VIA_BACK_M = 0.06
-"""The palm first goes this far (m) back from the touch point along the heading, at its height,
-then on to it (issue layout, start seed 21: straight from the lifted palm, 2 cm in front of
+"""The palm first goes this far (m) back from the touch point, against the way it faces, at its
+height, then on to it (issue layout, start seed 21: straight from the lifted palm, 2 cm in front of
 the toy, the hand caught on the toy's corner; 3 cm back, the same; 6 and 9 cm, the palm got
 to the toy)."""
 REACH_VIA_TOL_M = 0.03
@@ -654,8 +654,9 @@ class ReachToy:
         self._t0 = reading.time
 
     def _choose_facing(self, reading: Reading) -> None:
-        """The first of :data:`FACING_BLENDS` whose IK answers reach both the point in front
-        and the touch point within half the tolerance; else the one that misses least."""
+        """:attr:`blend`: into the toy's face if a plate normal was seen, then each of
+        :data:`FACING_BLENDS`, the first whose IK answers reach both the point in front and the
+        touch point within half the tolerance; else the one that misses least."""
         reach = self.reach
         assert reach is not None
         best: tuple[float, float | None] | None = None
