@@ -8,7 +8,9 @@ constraint).  Tasks per solve:
 * ``mink.PostureTask`` towards the start configuration with a small cost (``posture_cost``),
   which picks one solution out of the redundant ones (a 4-DoF arm placing a 3-D stick tip)
   and keeps successive solutions close to each other;
-* ``mink.ConfigurationLimit``: joint limits, ``limit_margin`` rad inside each end.
+* ``mink.ConfigurationLimit``: joint limits, ``limit_margin`` rad inside each end;
+* with a ``normal``: ``mink.AxisAlignTask`` turning the frame's z axis towards it, cost
+  ``normal_cost`` (0.3: the point, cost 1 per m, comes first), e.g. a palm facing a surface.
 
 Each iteration solves the differential IK QP (``daqp``) for a velocity and integrates it over
 ``dt``; the loop stops when the point is within ``tol`` of the target or after ``iters``
@@ -116,8 +118,9 @@ def frame_of(model: mujoco.MjModel, name: str) -> str:
 NORMAL_TOL_RAD = 0.01
 """A solve with a ``normal`` stops early only once the frame's z axis is this close (rad) to it."""
 NORMAL_ITERS = 200
-"""Iterations a solve with a ``normal`` may take at least (the axis task slows the point's
-convergence: 60 left a palm turned to face a toy 8 cm from its point)."""
+"""Iterations a solve with a ``normal`` may take at least (the two tasks share each step;
+the scenario's and ``experiments/palm_facing.py``'s results were made with it, the default 60
+was not compared)."""
 
 
 def _z_axis(data: mujoco.MjData, kind: str, frame: str) -> np.ndarray:
