@@ -116,9 +116,7 @@ def test_from_sitting_crawl_to_the_toy_reach_it_and_sit() -> None:
     assert r["failure"] is None
     assert r["arrived"] is True and not r["fell"] and r["collisions"] == 0
     assert r["phases"][1]["start_s"] < 8.0  # on all fours within 8 s
-    # the robot found its palm on the toy; from the physics the palm was within 5 cm of the
-    # toy's box then (2.8 cm here: the pad met it on its edge), and `reached` (so `success`)
-    # holds only within 2 cm
-    assert r["final_distance_m"] < 0.05
-    assert r["reached"] is (r["final_distance_m"] <= 0.02)
-    assert r["success"] is r["reached"]
+    # the robot found its palm on the toy's face; from the physics the palm was within 2 cm
+    # of the toy's box then (3 mm here), so `reached` and `success`
+    assert r["final_distance_m"] <= 0.02
+    assert r["reached"] is True and r["success"] is True
