@@ -20,7 +20,7 @@ values:
         wait: {converged_rad: 0.15}
         timeout_s: 3.0
       - name: sit_back
-        joints: {hip_pitch: 0.3, shoulder_pitch: -0.5, torso_pitch: 0.0}
+        joints: {hip_pitch: 0.3, shoulder_pitch: -0.8, torso_pitch: 0.0}
         rate: 0.8
         wait: {converged_rad: 0.2, tilt_deg: [0, 25]}
         timeout_s: 3.0
@@ -92,11 +92,23 @@ provenance:
       Tried: legs_up torso pitch 0.3 or 0.5, rate 0.4, knee -0.8, hip pitch 1.7, ankle pitch
       0, -0.3, -0.5, legs_in rate 0.5 or 0.6, legs_in torso pitch 0.3.  Kept: ankle pitch -0.3
       in legs_up (was 0.5 from straddle): the feet turn off the floor as the legs turn up
+      Then (2026-12-17, after the scenario's reach; sit_back shoulder_pitch -0.8, was -0.5):
+      not searched: scratch scripts overriding keyframe joints, on the scenario's tuning rooms
+      (experiments/scenario_tuning.py rooms, start seed = room mod 20) and then
+      runs.transition.transition_once on start seeds 4-19 nominal and 4-19 with tuning draws
+      0-47 (seed 4+i with draw i, 16+i, 32+i).  Traces (root tilt, floor contacts per 0.2 s)
+      showed the rooms that fell sitting down with the pelvis upright at the end of sit_back
+      (tilt 0-4 deg) and both hands off the floor, then tipping back in straddle or legs_up.
+      Tried on rooms 7, 8, 0, 1: sit_back torso pitch 0.2 (4 of 4 fell), straddle torso pitch
+      0.25 (4 fell), sit_back shoulder pitch -0.3 with elbow 0.3 (4 fell), a both-hands-loaded
+      wait on straddle (the fall moved into straddle), sit_back shoulder pitch -0.8 (4 of 4 sat)
     seeds: >-
       start seed 0 (tuning seeds); no held-out seed or randomized draw looked at.
       Then (2026-12-17, robustness; legs_up ankle_pitch -0.3, was 0.5):
       start seeds 4-19 (tuning seeds) and tuning randomized draws 0-47; no held-out seed or
       draw looked at before the report
+      Then (2026-12-17, sit_back shoulder_pitch -0.8): scenario tuning rooms 0-15 and the
+      tuning seeds and draws above; no held-out seed, draw or room looked at before the report
     date: "2026-12-17"
     objective: >-
       Not a number: the transition ends in its posture band with only the allowed bodies on
@@ -106,6 +118,11 @@ provenance:
       Not a number: no fall and ends seated.  Draws 0-47: base 38/48, ankle 0 43/48, ankle
       -0.3 44/48 (the others: falls at draws 37, 38, 43, a sit tilt timeout at draw 17),
       ankle -0.5 40/48, torso pitch 0.3 8/48, rate 0.4 35/48; seeds 4-19 nominal 16/16
+      Then (2026-12-17, sit_back shoulder_pitch -0.8): scenario tuning rooms 0-15 succeed 13 of
+      16, none falling sitting down (11 of 16 and 2 falls before); the transition alone: seeds
+      4-19 nominal 16/16 both ways, draws 0-47 43/48 without a fall (before 44/48 with 3
+      falls; the 5 failures are legs_in time-outs with no self-contact: the arms are out of
+      the legs' way, see docs/transitions.md)
     commit: "2922caf 'Posture transitions: keyframe manager ...' (legs_up/sit waits and the dropped elbows keyframe: ab557f8); made robust 2026-12-17: this entry's last commit, 'transitions: both hands down while the right knee folds ...'"
   - values: [sitting_to_all_fours]
     command: >-
