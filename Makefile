@@ -32,7 +32,8 @@ bench: $(STAMP)
 
 figures: $(STAMP)
 	mkdir -p docs/figures out
-	for f in primitives swing-stance feedback trot infant-features slope-steering robustness; do \
+	for f in primitives swing-stance feedback trot infant-features slope-steering robustness \
+		scenario-touch; do \
 		$(BIN)/icub-cpg figure $$f --out docs/figures/$$f.png || exit 1; \
 	done
 	$(BIN)/icub-cpg crawl --duration 20 --plot docs/figures/crawl_gait.png \

@@ -120,3 +120,5 @@ def test_from_sitting_crawl_to_the_toy_reach_it_and_sit() -> None:
     # of the toy's box then (3 mm here), so `reached` and `success`
     assert r["final_distance_m"] <= 0.02
     assert r["reached"] is True and r["success"] is True
+    start = {p["name"]: p["start_s"] for p in r["phases"]}
+    assert start["reach"] < r["touched_s"] < start["sit"]  # found during the reach phase

@@ -93,11 +93,44 @@ def transition_strip_figure(seed: int | None = None) -> Figure:
     return snapshot_strip(rows)
 
 
+SCENARIO_FIGURE_SIZE = (640, 480)
+"""Pixels (width, height) of the scenario's touch snapshot."""
+
+
+def scenario_touch_figure(seed: int = 21) -> Figure:
+    """The robot with its palm on the toy, from the issue's room (``examples/layouts/
+    issue.yaml``, start seed 21: the seed's scenario run whole, from sitting)."""
+    from pathlib import Path
+
+    import matplotlib.pyplot as plt
+
+    from icub_cpg.runs.layout import load_layout
+    from icub_cpg.runs.scenario import run_scenario
+
+    layout = Path(__file__).resolve().parents[3] / "examples" / "layouts" / "issue.yaml"
+    if not layout.is_file():
+        raise FileNotFoundError(f"{layout}: the figure needs the repository's example layouts")
+    run = run_scenario(load_layout(layout), seed=seed, touch_snapshot=SCENARIO_FIGURE_SIZE)
+    r = run.result
+    fig, ax = plt.subplots(figsize=(6.4, 5.0))
+    ax.axis("off")
+    if run.touch_image is not None:
+        ax.imshow(run.touch_image)
+    verdict = "success" if r["success"] else f"failed: {str(r['failure'])[:60]}"
+    touched = r.get("touched_s")
+    when = f"at {touched:.1f} s, " if touched is not None else ""
+    ax.set_title(f"The palm on the toy {when}{1000 * r['final_distance_m']:.0f} mm from it "
+                 f"(physics); the run: {verdict}", fontsize=9)  # fmt: skip
+    fig.tight_layout()
+    return fig
+
+
 SIM_FIGURES: dict[str, tuple[Any, str]] = {
     "infant-features": (infant_features_figure, "running the speed sweep (20 simulated runs)"),
     "slope-steering": (slope_steering_figure, "crawling up the 8 deg slope (12 simulated runs)"),
     "robustness": (robustness_figure, "crawling on randomized physics (40 simulated runs)"),
     "transition": (transition_strip_figure, "running both posture transitions (2 simulated runs)"),
+    "scenario-touch": (scenario_touch_figure, "running the scenario in the issue's room (1 run)"),
 }
 """Figures drawn from simulated runs: name -> (function returning the figure, what is printed
 while it runs)."""

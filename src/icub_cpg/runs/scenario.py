@@ -85,6 +85,8 @@ class ScenarioRun:
     layout: Layout
     truth: dict[int, np.ndarray] = field(default_factory=dict)
     """True (x, y) of each object at the end, by marker id (start frame)."""
+    touch_image: np.ndarray | None = None
+    """With ``touch_snapshot``: an RGB image of the robot when it found its palm on the toy."""
 
 
 def _box_distance(p: np.ndarray, centre: np.ndarray, half: np.ndarray) -> float:
@@ -103,11 +105,14 @@ def run_scenario(
     moves: tuple[tuple[float, int, float, float], ...] = (),
     duration: float = MAX_S,
     start: str = "sitting",
+    touch_snapshot: tuple[int, int] | None = None,
 ) -> ScenarioRun:
     """Run the scenario in ``layout``; ``moves``: (t s, marker id, x, y) obstacles moved to
     (x, y) (start frame) at t (the map-follows test); ``start``: ``sitting`` (the seed's
     scenario: the transition onto all fours first) or ``all_fours`` (placed on all fours, that
-    phase not run).  A fall is judged by ``runs.transition.TRANSITION_FALL`` while the robot
+    phase not run); ``touch_snapshot`` (width, height): keep an image of the robot when it
+    finds its palm on the toy (:attr:`ScenarioRun.touch_image`).  A fall is judged by
+    ``runs.transition.TRANSITION_FALL`` while the robot
     gets onto all fours (it sits on its root link), by ``runs.crawl.CRAWL_FALL`` after."""
     world, names = room_world(layout)
     lay = start_frame(layout)
@@ -131,6 +136,7 @@ def run_scenario(
     stopped: dict[str, np.ndarray] = {}  # the shoulders when the crawl has stopped (metrics)
     toy_half = np.array(lay.target.size) / 2
     touch = {"palm_to_toy": math.inf}  # the nearer palm to the toy when the touch is felt
+    image: list[np.ndarray] = []
     reach_phase = dict(phases)["reach"]
     assert isinstance(reach_phase, ReachToy)
 
@@ -147,6 +153,8 @@ def run_scenario(
             stopped.update({b: body_point(robot, b)[:2] for b in SHOULDER_BODIES})
         if seq.current == "reach" and reach_phase.touched_at is None:
             touch["palm_to_toy"] = palm_to_toy()  # until the robot says it touched the toy
+        elif touch_snapshot is not None and reach_phase.touched_at is not None and not image:
+            image.append(robot.snapshot(*touch_snapshot))
 
     class PhaseFall:
         name = CRAWL_FALL.name
@@ -217,6 +225,7 @@ def run_scenario(
         "unmapped": sorted(set(truth) - set(mapped)),
         "images": nav.images,
         "realtime_factor": ep.realtime_factor,
+        "touched_s": reach_phase.touched_at,
     }
     if robot.physics is not None:
         result["physics"] = robot.physics.as_dict()
@@ -225,4 +234,4 @@ def run_scenario(
     written = robot.close()
     if video is not None and written is not None:
         print(f"wrote {written}", file=sys.stderr)
-    return ScenarioRun(result, ep, nav, seq, layout, truth)
+    return ScenarioRun(result, ep, nav, seq, layout, truth, image[0] if image else None)
