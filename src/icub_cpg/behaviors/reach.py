@@ -216,12 +216,12 @@ class Reach:
         self.facing = f / n
         self._last_aim = None  # the next tick solves again
 
-    def _normal_root(self) -> np.ndarray | None:
-        """:attr:`facing` in the root frame of the start, or None."""
-        if self.facing is None:
+    def _normal_root(self, facing: np.ndarray | None) -> np.ndarray | None:
+        """A start-frame direction (a facing) in the root frame of the start, or None."""
+        if facing is None:
             return None
         _, quat = self._base0
-        return _quat_matrix(quat).T @ (self.frame[1] @ self.facing)
+        return _quat_matrix(quat).T @ (self.frame[1] @ facing)
 
     # ------------------------------------------------------------------ start
     def start(self, robot: Robot, reading: Reading) -> None:
@@ -293,11 +293,13 @@ class Reach:
         return to_start(self.frame, pos + _quat_matrix(quat) @ p_root)
 
     def _solve_sit(self, hand: str, q0: np.ndarray, aim: np.ndarray,
-                   torso: bool | None = None, facing: bool = False) -> np.ndarray:  # fmt: skip
-        """The IK answer for ``aim`` (start frame); ``facing``: with :attr:`facing` too."""
+                   torso: bool | None = None,
+                   facing: np.ndarray | None = None) -> np.ndarray:  # fmt: skip
+        """The IK answer for ``aim`` (start frame), the palm also turned to ``facing`` (a unit
+        start-frame direction; None: the point only)."""
         joints = self._sit_joints(hand, torso)
         root = self._target_root(aim)
-        normal = self._normal_root() if facing else None
+        normal = self._normal_root(facing)
         if normal is None:
             return np.asarray(self._ik.solve(self._frames[hand], root, q0, joints))
         return np.asarray(self._ik.solve(self._frames[hand], root, q0, joints, normal=normal))
@@ -321,7 +323,8 @@ class Reach:
         for _ in range(LINE_BISECTIONS):
             mid = 0.5 * (lo + hi)
             aim = start + mid * (self.target - start)
-            sol = self._solve_sit(hand, best[0] if warm else q, aim, torso=False, facing=True)
+            q0 = best[0] if warm else q
+            sol = self._solve_sit(hand, q0, aim, torso=False, facing=self.facing)
             if self._sit_error(hand, sol, aim) <= REACH_TOL / 4:
                 lo = mid
                 best = (sol, self._root_to_start(self._kin.point(sol, self._frames[hand])))
@@ -395,7 +398,7 @@ class Reach:
         reach, the farthest point of the segment lifted palm -> mark that it reaches."""
         hand = self.hand or "left"
         q = self._q_ik
-        sol = self._solve_sit(hand, q, self.target, torso=False, facing=True)
+        sol = self._solve_sit(hand, q, self.target, torso=False, facing=self.facing)
         err = self._sit_error(hand, sol, self.target)
         self._note_reach(self._root_to_start(self._kin.point(sol, self._frames[hand])), err)
         if not self.reachable:
@@ -466,15 +469,10 @@ class Reach:
         leaves the palm from ``aim`` (start frame) with the palm facing ``facing`` (start
         frame; None: the point only), without moving anything: for choosing a way to face."""
         hand = self.hand or "left"
-        keep = self.facing
-        self.facing = None if facing is None else np.asarray(facing, float) / float(
-            np.linalg.norm(facing))  # fmt: skip
-        try:
-            a = self._checked(aim)
-            sol = self._solve_sit(hand, self._q_ik, a, torso=False, facing=True)
-            return self._sit_error(hand, sol, a)
-        finally:
-            self.facing = keep
+        f = None if facing is None else np.asarray(facing, float) / float(np.linalg.norm(facing))
+        a = self._checked(aim)
+        sol = self._solve_sit(hand, self._q_ik, a, torso=False, facing=f)
+        return self._sit_error(hand, sol, a)
 
     # ------------------------------------------------------------------ release
     def release(self, reading: Reading) -> None:
@@ -523,7 +521,7 @@ class Reach:
         if self._last_aim is not None and np.allclose(aim, self._last_aim, rtol=0, atol=1e-6):
             return  # the same aim: the same answer (an unreachable one would drift)
         self._last_aim = aim.copy()
-        sol = self._solve_sit(self.hand, self._q_ik, aim, facing=True)
+        sol = self._solve_sit(self.hand, self._q_ik, aim, facing=self.facing)
         if self._fixed_aim is None:
             palm = self._root_to_start(self._kin.point(sol, self._frames[self.hand]))
             self._note_reach(palm, float(np.linalg.norm(palm - aim)))
