@@ -69,6 +69,43 @@ def test_a_condition_that_never_holds_fails_the_transition_after_its_timeout() -
     assert [p.name for p in tr.phases] == ["lean"]
 
 
+def test_a_stuck_keyframe_tries_its_recovery_once_and_goes_on_if_that_gets_there() -> None:
+    """A joint that cannot pass 0.3 rad (held by friction, say) never converges on the goal 0.5;
+    the recovery asks for 0.3 and the elbow too, converges, and the transition goes on."""
+    doc = two_frames({"converged_rad": 0.01}, timeout=1.0)
+    doc["t"]["keyframes"][0]["recover"] = {"torso_pitch": 0.3, "l_elbow": 0.4}
+    t = parse_transitions(doc, LIMITS)["t"]
+    k = JOINT_NAMES.index("torso_pitch")
+    e = JOINT_NAMES.index("l_elbow")
+    assert t.keyframes[0].recover[k] == 0.3 and t.keyframes[0].recover[e] == 0.4
+    assert t.keyframes[1].goal[e] == t.keyframes[0].goal[e]  # the next goal is not changed
+
+    def stuck(q: np.ndarray) -> np.ndarray:
+        q = q.copy()
+        q[k] = min(q[k], 0.3)
+        return q
+
+    tr = PostureTransition(t)
+    drive(tr, 5.0, measured=stuck)
+    assert [p.name for p in tr.phases] == ["lean", "lean:recover", "done"]
+    assert tr.phases[1].start_s == pytest.approx(1.01, abs=0.015)  # after the 1 s timeout
+    assert tr.succeeded and tr.failure is None
+    # A recovery that cannot get there either fails, once, saying so.
+    doc["t"]["keyframes"][0]["recover"] = {"torso_pitch": 0.4}
+    tr = PostureTransition(parse_transitions(doc, LIMITS)["t"])
+    drive(tr, 5.0, measured=stuck)
+    assert [p.name for p in tr.phases] == ["lean", "lean:recover"]
+    assert tr.failure is not None and "(and after its recovery)" in tr.failure
+    assert tr.finished_at == pytest.approx(2.02, abs=0.03)
+
+
+def test_a_recovery_outside_the_limits_is_refused_naming_it() -> None:
+    doc = two_frames({}, timeout=1.0)
+    doc["t"]["keyframes"][0]["recover"] = {"torso_pitch": 3.0}
+    with pytest.raises(ValueError, match=r"keyframes\[0\]\.recover\.torso_pitch"):
+        parse_transitions(doc, LIMITS)
+
+
 def test_the_same_transition_goes_on_when_the_condition_is_measured() -> None:
     t = parse_transitions(two_frames({"loaded": ["left_arm"], "converged_rad": 0.01}), LIMITS)
     tr = PostureTransition(t["t"])

@@ -14,8 +14,11 @@ trajectory.  A keyframe ends when the body shows that it got there, measured:
 
 all of them held for ``hold_s`` without a break.  A keyframe that does not get there within
 its ``timeout_s`` ends the transition as failed, with the keyframe and the conditions that did
-not hold as the reason.  The keyframes and their conditions are data
-(``data/transitions.yaml``, :func:`load_transitions`).
+not hold as the reason, unless it has a ``recover``: joints (rad) changed on top of its goal
+when it times out, once, after which it waits for the same conditions again (its phase is
+recorded as ``name:recover``): a body stuck against the floor's friction moves its weight or
+a limb and tries again, and a run that would have got there without it is not changed.  The
+keyframes and their conditions are data (``data/transitions.yaml``, :func:`load_transitions`).
 """
 
 from __future__ import annotations
@@ -79,7 +82,8 @@ class Keyframe:
     reached through the primitives at ``rate`` (their go-command rate ``d``, 1/s, 0.1-5: a
     step reaches 98 % in about 1.2 s at 0.5, 0.75 s at 1), ended by ``wait`` within
     ``timeout_s`` (s, 0.1-10).  ``moved``: the joints whose goal differs from the previous
-    keyframe's (the first: from the start posture), those ``converged_rad`` looks at."""
+    keyframe's (the first: from the start posture), those ``converged_rad`` looks at.
+    ``recover``: the goal tried once when the keyframe times out (None: fail then)."""
 
     name: str
     goal: np.ndarray
@@ -87,6 +91,7 @@ class Keyframe:
     wait: Wait
     timeout_s: float
     moved: np.ndarray
+    recover: np.ndarray | None = None
 
 
 @dataclass(frozen=True)
@@ -102,7 +107,7 @@ class Transition:
 
 
 _WAIT_KEYS = {"converged_rad", "steady_radps", "loaded", "unloaded", "tilt_deg", "hold_s"}
-_FRAME_KEYS = {"name", "base", "joints", "rate", "wait", "timeout_s"}
+_FRAME_KEYS = {"name", "base", "joints", "rate", "wait", "timeout_s", "recover"}
 _TRANSITION_KEYS = {"start", "end", "contact_n", "keyframes"}
 
 
@@ -154,6 +159,20 @@ def _wait(where: str, doc: Any) -> Wait:
     return w
 
 
+def _set_joints(goal: np.ndarray, joints: Any, where: str, lo: np.ndarray,
+                hi: np.ndarray) -> None:  # fmt: skip
+    if not isinstance(joints, dict):
+        raise ValueError(f"{where}: expected a mapping of joint angles (rad)")
+    for key, value in joints.items():
+        for j in joint_names_of(key, where):
+            k = JOINT_NAMES.index(j)
+            v = _number(f"{where}.{key}", value, -math.pi, math.pi)
+            if not lo[k] <= v <= hi[k]:
+                raise ValueError(f"{where}.{key}: {v:g} rad is outside the joint's "
+                                 f"limits [{lo[k]:.2f}, {hi[k]:.2f}]")  # fmt: skip
+            goal[k] = v
+
+
 def _transition(name: str, doc: Any, limits: np.ndarray) -> Transition:
     if not isinstance(doc, dict):
         raise ValueError(f"{name}: expected a mapping, got {doc!r}")
@@ -190,17 +209,11 @@ def _transition(name: str, doc: Any, limits: np.ndarray) -> Transition:
             goal = posture_vector(base, lo, hi)
         else:
             goal = goal.copy()
-        joints = f.get("joints", {})
-        if not isinstance(joints, dict):
-            raise ValueError(f"{where}.joints: expected a mapping of joint angles (rad)")
-        for key, value in joints.items():
-            for j in joint_names_of(key, f"{where}.joints"):
-                k = JOINT_NAMES.index(j)
-                v = _number(f"{where}.joints.{key}", value, -math.pi, math.pi)
-                if not lo[k] <= v <= hi[k]:
-                    raise ValueError(f"{where}.joints.{key}: {v:g} rad is outside the joint's "
-                                     f"limits [{lo[k]:.2f}, {hi[k]:.2f}]")  # fmt: skip
-                goal[k] = v
+        _set_joints(goal, f.get("joints", {}), f"{where}.joints", lo, hi)
+        recover = None
+        if "recover" in f:
+            recover = goal.copy()
+            _set_joints(recover, f["recover"], f"{where}.recover", lo, hi)
         frames.append(Keyframe(
             name=f["name"],
             goal=goal,
@@ -208,6 +221,7 @@ def _transition(name: str, doc: Any, limits: np.ndarray) -> Transition:
             wait=_wait(f"{where}.wait", f.get("wait", {})),
             timeout_s=_number(f"{where}.timeout_s", f.get("timeout_s"), 0.1, 10.0),
             moved=np.abs(goal - before) > MOVED_EPS,
+            recover=recover,
         ))  # fmt: skip
     return Transition(name=name, start=doc["start"], end=doc["end"], keyframes=tuple(frames),
                       contact_n=contact)  # fmt: skip
@@ -284,6 +298,7 @@ class PostureTransition:
         self._t_frame = 0.0
         self._held_since: float | None = None
         self._moved = np.zeros(len(JOINT_NAMES), dtype=bool)
+        self._recovering = False
 
     @property
     def finished(self) -> bool:
@@ -326,7 +341,18 @@ class PostureTransition:
         self._k = k
         self._t_frame = now
         self._held_since = None
+        self._recovering = False
         self.phases.append(Phase(frame.name, now))
+
+    def _recover(self, frame: Keyframe, now: float) -> None:
+        assert self.mp is not None and frame.recover is not None
+        self._moved = frame.moved | (np.abs(frame.recover - self._goal) > MOVED_EPS)
+        self._goal = frame.recover.copy()
+        self.mp.set(goal=self._goal, d=frame.rate)
+        self._t_frame = now
+        self._held_since = None
+        self._recovering = True
+        self.phases.append(Phase(f"{frame.name}:recover", now))
 
     def unmet(self, reading: Reading) -> list[str]:
         """The conditions of the current keyframe that do not hold in ``reading`` (empty: all
@@ -394,8 +420,12 @@ class PostureTransition:
             return
         self._held_since = None
         if now - self._t_frame > frame.timeout_s:
-            self.failure = (f"keyframe {frame.name!r} timed out after {frame.timeout_s:g} s: "
-                            f"{'; '.join(unmet)}")  # fmt: skip
+            if frame.recover is not None and not self._recovering:
+                self._recover(frame, now)
+                return
+            again = " (and after its recovery)" if self._recovering else ""
+            self.failure = (f"keyframe {frame.name!r} timed out after {frame.timeout_s:g} s"
+                            f"{again}: {'; '.join(unmet)}")  # fmt: skip
             self.finished_at = now
 
 
