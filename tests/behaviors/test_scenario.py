@@ -86,3 +86,30 @@ def test_navigation_code_never_imports_the_simulator() -> None:
                 assert all(not a.name.startswith(("icub_cpg.sim", "mujoco")) for a in node.names)
             if isinstance(node, ast.Attribute):  # no reaching into a backend's world
                 assert node.attr not in ("model", "data", "world", "xpos", "body_pos"), (f, node)
+
+
+def test_the_robot_rises_the_way_that_leaves_room_then_the_way_facing_the_toy() -> None:
+    import math
+
+    from icub_cpg.behaviors.scenario import RISE_CLEAR_M, rise_side
+    from icub_cpg.behaviors.steer import Peak
+
+    # An obstacle ahead and to the right, where the kept rise ends (turned right): rise left.
+    side, clear = rise_side((0.0, 0.0), 0.0, [Peak((0.7, -0.5), 0.15)], (2.0, 0.0))
+    assert side == "left" and clear["left"] > clear["right"]
+    assert clear["right"] < RISE_CLEAR_M
+    # Its mirror image: rise right.
+    side, clear = rise_side((0.0, 0.0), 0.0, [Peak((0.7, 0.5), 0.15)], (2.0, 0.0))
+    assert side == "right" and clear["right"] > clear["left"]
+    # Nothing in the way: the side that ends facing the toy; no toy seen: the kept rise.
+    assert rise_side((0.0, 0.0), 0.0, [], (1.0, 1.5))[0] == "left"
+    assert rise_side((0.0, 0.0), 0.0, [], (1.0, -1.5))[0] == "right"
+    assert rise_side((0.0, 0.0), 0.0, [], None) == ("right", {"right": math.inf, "left": math.inf})
+    # The same room seen from a robot turned and moved: the same answer.
+    c, s = math.cos(1.0), math.sin(1.0)
+
+    def turned(x: float, y: float) -> tuple[float, float]:
+        return (3.0 + c * x - s * y, -1.0 + s * x + c * y)
+
+    side, _ = rise_side((3.0, -1.0), 1.0, [Peak(turned(0.7, -0.5), 0.15)], turned(2.0, 0.0))
+    assert side == "left"

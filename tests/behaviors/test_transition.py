@@ -106,6 +106,31 @@ def test_a_recovery_outside_the_limits_is_refused_naming_it() -> None:
         parse_transitions(doc, LIMITS)
 
 
+def test_the_mirror_image_swaps_left_and_right_and_negates_the_trunk_and_neck_rolls() -> None:
+    from icub_cpg.behaviors.transition import mirrored
+
+    t = load_transitions(LIMITS)["sitting_to_all_fours"]
+    m = mirrored(t)
+    assert m.name == "sitting_to_all_fours_mirrored" and (m.start, m.end) == (t.start, t.end)
+    i = {j: k for k, j in enumerate(JOINT_NAMES)}
+    for a, b in zip(t.keyframes, m.keyframes, strict=True):
+        assert b.goal[i["r_knee"]] == a.goal[i["l_knee"]]
+        assert b.goal[i["l_hip_yaw"]] == a.goal[i["r_hip_yaw"]]
+        assert b.goal[i["torso_roll"]] == -a.goal[i["torso_roll"]]
+        assert b.goal[i["torso_pitch"]] == a.goal[i["torso_pitch"]]
+        assert bool(b.moved[i["l_hip_roll"]]) == bool(a.moved[i["r_hip_roll"]])
+    fold = m.keyframes[0]
+    assert fold.name == "fold_left"  # the names stay; the left knee folds in the original
+    assert fold.goal[i["r_knee"]] == pytest.approx(-2.1)
+    spread = m.keyframes[1]  # its recovery bends the other knee
+    assert spread.recover is not None and spread.recover[i["l_knee"]] == pytest.approx(-1.0)
+    last = m.keyframes[-1]
+    assert set(last.wait.loaded) == {"left_arm", "right_arm"}
+    back = mirrored(m)
+    for a, b in zip(t.keyframes, back.keyframes, strict=True):
+        assert np.array_equal(a.goal, b.goal) and np.array_equal(a.moved, b.moved)
+
+
 def test_the_same_transition_goes_on_when_the_condition_is_measured() -> None:
     t = parse_transitions(two_frames({"loaded": ["left_arm"], "converged_rad": 0.01}), LIMITS)
     tr = PostureTransition(t["t"])

@@ -115,7 +115,11 @@ def test_from_sitting_crawl_to_the_toy_reach_it_and_sit() -> None:
                       "stop": "done", "reach": "done", "sit": "done"}  # fmt: skip
     assert r["failure"] is None
     assert r["arrived"] is True and not r["fell"] and r["collisions"] == 0
-    assert r["phases"][1]["start_s"] < 8.0  # on all fours within 8 s
+    # the seated look (LOOK_S), then on all fours within 8 s, turned the way it chose
+    from icub_cpg.behaviors.scenario import LOOK_S
+
+    assert r["phases"][1]["start_s"] < LOOK_S + 8.0
+    assert r["rise_side"] in ("left", "right")
     # the robot found its palm on the toy's face; from the physics the palm was within 2 cm
     # of the toy's box then (3 mm here), so `reached` and `success`
     assert r["final_distance_m"] <= 0.02

@@ -46,6 +46,25 @@ def test_sitting_to_all_fours_ends_on_all_fours_without_a_fall() -> None:
     assert starts == sorted(starts) and starts[1] > 0.3  # each keyframe waited on the body
 
 
+def test_the_mirrored_rise_ends_on_all_fours_turned_the_other_way() -> None:
+    """The side-sit onto the left thigh: the root ends left of the seated start and turned
+    left by about as much as the kept one turns it right."""
+    import math
+
+    from icub_cpg.behaviors.crawl import heading
+
+    runs = {m: transition_once("sitting", "all_fours", seed=SEED, mirror=m) for m in (0, 1)}
+    ends = {}
+    for m, run in runs.items():
+        _ends_in(summary(run), "all_fours")
+        last = run.episode.last
+        ends[m] = (float(last.base_pos[1]), math.degrees(heading(last.base_quat)))
+    (y0, psi0), (y1, psi1) = ends[0], ends[1]
+    assert y0 < -0.3 and psi0 < -45.0  # the kept rise: right of the start, turned right
+    assert y1 > 0.3 and psi1 > 45.0  # its mirror image: left, turned left
+    assert abs(psi1 + psi0) < 10.0 and abs(y1 + y0) < 0.08
+
+
 @pytest.mark.xfail(strict=True, reason="the folded left leg presses the left arm (~100-180 N)")
 def test_sitting_to_all_fours_keeps_self_contacts_below_20_n() -> None:
     out = summary(transition_once("sitting", "all_fours", seed=SEED))

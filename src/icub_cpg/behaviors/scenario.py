@@ -32,7 +32,7 @@ from icub_cpg.behaviors.posture import PostureHold
 from icub_cpg.behaviors.reach import REACH_TOL, Reach, start_frame, to_start
 from icub_cpg.behaviors.relay import STOP_TIMEOUT_S, CrawlStop
 from icub_cpg.behaviors.steer import HEADING_GAIN, FieldPlanner, Peak, turn_input
-from icub_cpg.behaviors.transition import PostureTransition
+from icub_cpg.behaviors.transition import PostureTransition, mirrored, transition_between
 from icub_cpg.perception.markers import camera_pose
 from icub_cpg.perception.room import (
     ObjectInfo,
@@ -51,10 +51,12 @@ __all__ = [
     "Phase",
     "PhaseRecord",
     "ReachToy",
+    "RiseFacing",
     "Sequencer",
     "StopCrawl",
     "TransitionPhase",
     "navigation_phases",
+    "rise_side",
 ]
 
 PHASES = ("sit_to_all_fours", "look", "crawl", "stop", "reach", "sit")
@@ -87,6 +89,25 @@ coasts a few cm more; the reach distance of ``runs.scenario.REACH_M`` is 0.25 m)
 layouts 0-15 (``experiments/scenario_tuning.py 0 16``):
 at 0.17 the hands stopped ~2 cm from the toy and 4 of 16 fell sitting down after the reach
 (the hands against the toy while the robot sits back), 3 of 16 succeeded; at 0.24, 10 of 16."""
+SEATED_NECK_PITCH = -0.3
+"""Neck pitch (rad; negative: down) of the seated look.  Tuning rooms 1, 3, 4, 6, 9, 12
+(11 obstacles; the end of the seated look): 3 obstacles mapped at 0, 9 at -0.3 and at -0.45
+(the others hidden behind nearer ones); the toy, when not behind an obstacle, at both."""
+RISE_END = {"right": (0.195, -0.369, math.radians(-56.8)),
+            "left": (0.244, 0.408, math.radians(52.4))}  # fmt: skip
+"""Where sitting -> all fours leaves the root link, by the way the robot ends up turned:
+(forward m, left m, heading change rad) from the seated root, in its frame.  ``right``: the
+side-sit onto the right thigh of ``transitions.yaml`` (the left leg folds first); ``left``:
+its mirror image (:func:`~icub_cpg.behaviors.transition.mirrored`).  Means over tuning seeds
+4-19, nominal physics (scratch runs of ``runs.transition.transition_once``, 2026-12-17):
+right 0.18-0.23 forward, 0.36-0.39 right, -53.8 to -58.5 deg; left 0.22-0.26 forward,
+0.40-0.42 left, 49.4-56.5 deg."""
+RISE_PATH_M = (0.4, 0.8)
+"""The path a crawl takes from a rise's end, for :func:`rise_side`: this far (m) along the
+heading the rise leaves, then this far towards the toy (or on along the heading)."""
+RISE_CLEAR_M = 0.5
+"""Both rises leave this much room (m, the path to the nearest obstacle's footprint circle)
+or more: then the one that ends facing nearer the toy is chosen."""
 BEHIND = math.radians(120.0)
 """A heading error beyond this (rad) is clamped to it (see :class:`CrawlToTarget`)."""
 ARRIVE_BEARING = math.radians(60.0)
@@ -370,10 +391,12 @@ class Navigation:
         d = tr.xy - p
         return _wrap(math.atan2(d[1], d[0]) - psi)
 
-    def gaze(self, targets: np.ndarray, reading: Reading, yaw: float) -> np.ndarray:
-        """``targets`` with the neck pitched up (:data:`NECK_PITCH`), level, at ``yaw`` (rad)."""
+    def gaze(self, targets: np.ndarray, reading: Reading, yaw: float,
+             pitch: float = NECK_PITCH) -> np.ndarray:  # fmt: skip
+        """``targets`` with the neck at ``pitch`` (rad; default pitched up, :data:`NECK_PITCH`),
+        level, at ``yaw`` (rad)."""
         out = np.array(targets, dtype=float)
-        out[self._neck[0]] = NECK_PITCH
+        out[self._neck[0]] = pitch
         out[self._neck[1]] = 0.0
         out[self._neck[2]] = max(-LOOK_YAW, min(LOOK_YAW, yaw))
         return out
@@ -520,6 +543,111 @@ class TransitionPhase:
 
 def _wrap(a: float) -> float:
     return (a + math.pi) % (2 * math.pi) - math.pi
+
+
+def _segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
+    ab = b - a
+    t = float(np.clip(np.dot(p - a, ab) / max(float(np.dot(ab, ab)), 1e-12), 0.0, 1.0))
+    return float(np.linalg.norm(p - (a + t * ab)))
+
+
+def rise_side(start_xy: Sequence[float], start_psi: float, obstacles: Sequence[Peak],
+              toy: Sequence[float] | None) -> tuple[str, dict[str, float]]:  # fmt: skip
+    """Which way to get onto all fours (``right`` or ``left``, the way the robot ends turned,
+    :data:`RISE_END`) from the seated pose (``start_xy`` m, ``start_psi`` rad, map frame),
+    given the mapped ``obstacles`` and ``toy`` (x, y) (None: not seen).  For each way: the
+    clearance (m) of the path of :data:`RISE_PATH_M` from where the rise ends to the nearest
+    obstacle's footprint circle (radius ``sqrt(2) half_width``).  The way with more
+    clearance, unless both leave :data:`RISE_CLEAR_M`: then the one ending facing nearer the
+    toy, or ``right`` when no toy is seen.  Returns (side, {side: clearance m})."""
+    p0 = np.asarray(start_xy, float)
+    c, s = math.cos(start_psi), math.sin(start_psi)
+    clear: dict[str, float] = {}
+    facing_error: dict[str, float] = {}
+    for side, (fx, fy, dpsi) in RISE_END.items():
+        end = p0 + np.array([c * fx - s * fy, s * fx + c * fy])
+        psi = start_psi + dpsi
+        ahead = end + RISE_PATH_M[0] * np.array([math.cos(psi), math.sin(psi)])
+        if toy is not None:
+            d = np.asarray(toy, float) - ahead
+            u = d / max(float(np.linalg.norm(d)), 1e-9)
+            dt = np.asarray(toy, float) - end
+            facing_error[side] = abs(_wrap(math.atan2(dt[1], dt[0]) - psi))
+        else:
+            u = np.array([math.cos(psi), math.sin(psi)])
+        beyond = ahead + RISE_PATH_M[1] * u
+        clear[side] = min(
+            (min(_segment_distance(np.asarray(o.xy), end, ahead),
+                 _segment_distance(np.asarray(o.xy), ahead, beyond))
+             - math.sqrt(2.0) * o.half_width for o in obstacles),
+            default=math.inf,
+        )  # fmt: skip
+    if min(clear.values()) >= RISE_CLEAR_M or clear["right"] == clear["left"]:
+        side = min(facing_error, key=facing_error.__getitem__) if facing_error else "right"
+    else:
+        side = max(clear, key=clear.__getitem__)
+    return side, clear
+
+
+class RiseFacing:
+    """Sitting -> all fours, the way that leaves room: look round seated first.
+
+    It holds the sitting posture and sweeps the neck's yaw once (:data:`LOOK_S`, at
+    :data:`SEATED_NECK_PITCH`), mapping the room, then chooses the way to rise
+    (:func:`rise_side`) and runs ``transitions.yaml``'s sitting -> all fours or its mirror
+    image.  Done when the transition's last keyframe's conditions held, failed with its reason
+    when a keyframe timed out.  ``side`` and ``clearance`` say what was chosen and why."""
+
+    def __init__(self, nav: Navigation) -> None:
+        self.nav = nav
+        self.hold = PostureHold("sitting")
+        self.transition: PostureTransition | None = None
+        self.side: str | None = None
+        self.clearance: dict[str, float] = {}
+        self._robot: Robot | None = None
+        self._t0 = 0.0
+        self._start: tuple[np.ndarray, float] = (np.zeros(2), 0.0)
+        self._last: np.ndarray | None = None
+
+    def start(self, robot: Robot, reading: Reading) -> None:
+        self._robot = robot
+        self.nav.attach(robot)
+        pos, _, psi = self.nav.pose(reading)
+        self._start = (pos[:2].copy(), psi)
+        self.nav.facing = self.nav.point(reading)[1]
+        self.hold.start(robot, reading)
+        self._t0 = reading.time
+
+    def update(self, reading: Reading) -> np.ndarray:
+        if self.transition is None and reading.time - self._t0 < LOOK_S:
+            self.nav.see(reading)
+            yaw = LOOK_YAW * math.sin(2 * math.pi * (reading.time - self._t0) / LOOK_S)
+            out = self.nav.gaze(self.hold.update(reading), reading, yaw,
+                                pitch=SEATED_NECK_PITCH)  # fmt: skip
+            self._last = out
+            return out
+        if self.transition is None:
+            assert self._robot is not None
+            toy = self.nav.map.target()
+            self.side, self.clearance = rise_side(
+                self._start[0], self._start[1], self.nav.peaks(),
+                None if toy is None else (float(toy.xy[0]), float(toy.xy[1])),
+            )  # fmt: skip
+            t = transition_between("sitting", "all_fours", np.asarray(self._robot.joint_limits))
+            self.transition = PostureTransition(mirrored(t) if self.side == "left" else t)
+            q = self._last if self._last is not None else reading.q
+            self.transition.start(self._robot, replace(reading, q=np.asarray(q, float)))
+        return self.transition.update(reading)
+
+    def outcome(self) -> str | None:
+        tr = self.transition
+        if tr is None:
+            return None
+        if tr.succeeded:
+            return "done"
+        if tr.failure is not None:
+            return f"failed: {tr.failure}"
+        return None
 
 
 class StopCrawl:
@@ -739,7 +867,7 @@ def navigation_phases(
     if start not in ("sitting", "all_fours"):
         raise ValueError(f"start: expected 'sitting' or 'all_fours', got {start!r}")
     nav = Navigation(catalogue)
-    rise = TransitionPhase("sitting_to_all_fours", nav) if start == "sitting" else None
+    rise = RiseFacing(nav) if start == "sitting" else None
     phases: list[tuple[str, Phase | None]] = [
         ("sit_to_all_fours", rise),
         ("look", LookAround(nav)),

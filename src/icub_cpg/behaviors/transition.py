@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -41,6 +41,7 @@ __all__ = [
     "Transition",
     "Wait",
     "load_transitions",
+    "mirrored",
     "parse_transitions",
     "transition_between",
 ]
@@ -247,6 +248,41 @@ def transition_between(start: str, end: str, limits: np.ndarray) -> Transition:
         if (t.start, t.end) == (start, end):
             return t
     raise ValueError(f"transition: none from {start!r} to {end!r}")
+
+
+MIRROR_NEGATED = ("torso_roll", "torso_yaw", "neck_roll", "neck_yaw")
+"""The joints whose angle changes sign in the mirror image (left for right).  A limb joint
+keeps its sign: the same angle on the left and the right joint gives mirror-image limbs on
+this model (checked from the kinematics: the hands, forearms, shins and feet within 0.3 mm of
+the mirror for each of the 13 limb joints)."""
+_MIRROR_INDEX = np.array([
+    JOINT_NAMES.index({"l_": "r_", "r_": "l_"}.get(j[:2], "") + j[2:] if j[:2] in ("l_", "r_")
+                      else j)
+    for j in JOINT_NAMES
+])  # fmt: skip
+_MIRROR_SIGN = np.array([-1.0 if j in MIRROR_NEGATED else 1.0 for j in JOINT_NAMES])
+_MIRROR_LIMB = {"left_arm": "right_arm", "right_arm": "left_arm", "left_leg": "right_leg",
+                "right_leg": "left_leg"}  # fmt: skip
+
+
+def _mirror_q(q: np.ndarray) -> np.ndarray:
+    return np.asarray(q, float)[_MIRROR_INDEX] * _MIRROR_SIGN
+
+
+def mirrored(transition: Transition) -> Transition:
+    """``transition`` left for right: every goal (and recovery) with the left and right joints
+    swapped and :data:`MIRROR_NEGATED` negated, the loaded / unloaded limbs swapped.  Its start
+    and end postures are their own mirror images, so it joins the same postures (the side-sit
+    onto the other thigh, the robot ending turned the other way)."""
+    frames = []
+    for k in transition.keyframes:
+        wait = replace(k.wait, loaded=tuple(_MIRROR_LIMB[x] for x in k.wait.loaded),
+                       unloaded=tuple(_MIRROR_LIMB[x] for x in k.wait.unloaded))  # fmt: skip
+        frames.append(replace(
+            k, goal=_mirror_q(k.goal), moved=k.moved[_MIRROR_INDEX], wait=wait,
+            recover=None if k.recover is None else _mirror_q(k.recover),
+        ))  # fmt: skip
+    return replace(transition, name=f"{transition.name}_mirrored", keyframes=tuple(frames))
 
 
 def tilt_deg(quat: np.ndarray) -> float:

@@ -33,7 +33,7 @@ def cmd_transition(args: argparse.Namespace) -> dict[str, Any]:
     video = output_path("--video", args.video, (".mp4",))
     plot = output_path("--plot", args.plot, (".png", ".pdf", ".svg"))
     run = transition_once(args.start, args.end, model=args.model, seed=args.seed,
-                          randomize=args.randomize, video=video)  # fmt: skip
+                          randomize=args.randomize, video=video, mirror=args.mirror)  # fmt: skip
     result = summary(run)
     if plot is not None:
         import numpy as np
@@ -64,6 +64,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_seed(p)
     p.add_argument("--randomize", metavar="SEED", type=integer(0, MAX_SEED),
                    help=f"run on randomized physics drawn from SEED, 0 to {MAX_SEED}")  # fmt: skip
+    p.add_argument("--mirror", action="store_true", help="the transition's mirror image, left "
+                   "for right (sitting -> all fours: onto the left thigh)")  # fmt: skip
     p.add_argument("--video", help="write an MP4 of the run (.mp4)")
     p.add_argument("--plot", help="write joint goals and trajectories with the keyframe times "
                    "(.png, .pdf or .svg)")  # fmt: skip

@@ -138,6 +138,7 @@ def run_scenario(
     touch = {"palm_to_toy": math.inf}  # the nearer palm to the toy when the touch is felt
     image: list[np.ndarray] = []
     reach_phase = dict(phases)["reach"]
+    rise = dict(phases)["sit_to_all_fours"]
     assert isinstance(reach_phase, ReachToy)
 
     def palm_to_toy() -> float:
@@ -226,6 +227,10 @@ def run_scenario(
         "images": nav.images,
         "realtime_factor": ep.realtime_factor,
         "touched_s": reach_phase.touched_at,
+        "rise_side": getattr(rise, "side", None),
+        "rise_clearance_m": {
+            k: (v if math.isfinite(v) else None) for k, v in getattr(rise, "clearance", {}).items()
+        },
     }
     if robot.physics is not None:
         result["physics"] = robot.physics.as_dict()

@@ -15,7 +15,7 @@ import numpy as np
 from icub_cpg.behaviors.crawl import Crawler, CrawlParams
 from icub_cpg.behaviors.episode import Episode, Fell, run_episode
 from icub_cpg.behaviors.relay import STOP_TIMEOUT_S, CrawlStop, Relay, Stage
-from icub_cpg.behaviors.transition import PostureTransition, transition_between
+from icub_cpg.behaviors.transition import PostureTransition, mirrored, transition_between
 from icub_cpg.robot.protocol import Reading, SelfContact, find
 from icub_cpg.robot.safety import SafeRobot
 from icub_cpg.runs.video import start_video
@@ -134,18 +134,21 @@ def transition_once(
     randomize: int | None = None,
     video: Path | None = None,
     snapshots: tuple[int, int] | None = None,
+    mirror: bool = False,
 ) -> TransitionRun:
     """Place the robot in posture ``start`` and run the package's transition to ``end``
     (``sitting``/``all_fours``) until it succeeds, fails, or the robot falls
     (:data:`TRANSITION_FALL`); ``seed``: start-posture noise; ``randomize``: a seed of
     randomized physics; ``video``: an MP4 to record; ``snapshots``: (width, height) of an image
-    rendered at the start of each keyframe and at the end (``TransitionRun.snapshots``)."""
+    rendered at the start of each keyframe and at the end (``TransitionRun.snapshots``);
+    ``mirror``: its mirror image, left for right (``behaviors.transition.mirrored``)."""
     robot = _robot(start, model, seed, randomize)
     why_not = start_video(robot, video)
     if why_not:
         print(f"icub-cpg: {why_not}", file=sys.stderr)
     safe = SafeRobot(robot)
-    tr = PostureTransition(transition_between(start, end, safe.joint_limits))
+    plan = transition_between(start, end, safe.joint_limits)
+    tr = PostureTransition(mirrored(plan) if mirror else plan)
     meter = _Meter(safe)
     ticks: list[Callable[[Reading], None]] = [meter]
     shots: list = []
