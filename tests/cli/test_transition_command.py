@@ -38,3 +38,22 @@ def test_a_run_prints_one_json_object_with_the_contract_keys(capsys) -> None:
         assert key in out
     assert out["success"] is True and out["final_posture"] == "sitting"
     assert out["self_collision_peak_n"] > 0.0 and 0.0 < out["max_joint_speed_radps"] < 20.0
+
+
+def test_mirror_runs_the_mirror_image(monkeypatch, capsys) -> None:
+    """``--mirror`` reaches the run (the mirrored rise itself is measured in
+    tests/runs/test_transition_runs.py)."""
+    import icub_cpg.runs.transition as runs
+
+    seen = {}
+    real = runs.transition_once
+
+    def spy(*a, **kw):
+        seen.update(kw)
+        return real(*a, **kw)
+
+    monkeypatch.setattr(runs, "transition_once", spy)
+    assert main(["transition", "sitting", "all-fours", "--seed", "21", "--mirror", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert seen["mirror"] is True
+    assert out["success"] is True and out["final_posture"] == "all_fours"
