@@ -113,3 +113,20 @@ def test_the_robot_rises_the_way_that_leaves_room_then_the_way_facing_the_toy() 
 
     side, _ = rise_side((3.0, -1.0), 1.0, [Peak(turned(0.7, -0.5), 0.15)], turned(2.0, 0.0))
     assert side == "left"
+
+
+def test_a_crawl_that_has_not_seen_the_toy_turns_towards_the_obstacle_it_passed() -> None:
+    import math
+
+    from icub_cpg.behaviors.scenario import CrawlToTarget, Navigation
+    from icub_cpg.behaviors.steer import Peak
+
+    nav = Navigation({})
+    crawl = CrawlToTarget(nav)
+    nav.peaks = lambda: [Peak((1.0, 0.5), 0.2), Peak((3.0, -2.0), 0.2)]  # type: ignore[method-assign]
+    assert crawl._hidden_side(np.zeros(2), 0.0) == 1  # the nearer one is on the left
+    nav.peaks = lambda: [Peak((1.0, -0.5), 0.2)]  # type: ignore[method-assign]
+    assert crawl._hidden_side(np.zeros(2), 0.0) == -1
+    assert crawl._hidden_side(np.zeros(2), math.pi) == 1  # facing back, it is on the left
+    nav.peaks = lambda: []  # type: ignore[method-assign]
+    assert crawl._hidden_side(np.zeros(2), 0.0) == 1

@@ -116,7 +116,13 @@ CRAWL_TIMEOUT_S = 110.0
 """The crawl phase fails after this long (s)."""
 SEARCH_M = 3.5
 """Until the toy is seen the crawl heads for a point this far (m) straight ahead of its start
-(round the obstacles seen); getting that far without seeing the toy fails the crawl."""
+(round the obstacles seen); getting that far without seeing the toy, it turns (below)."""
+SEARCH_TURN_RAD = 2.0 * math.pi
+"""Past :data:`SEARCH_M` with no toy on the map, the crawl turns at full input towards the
+side of the nearest mapped obstacle (a toy hidden behind an obstacle it passed is there),
+looking, until it sees the toy or has turned this much (rad); then the crawl fails.  Tuning
+room 23: the toy behind the only obstacle, passed on the far side, never in view of the
+neck's search sweep."""
 REACH_SIDE_Z = 0.18
 """The toy is touched on its near side at this height (m; a toy less tall than this plus
 :data:`REACH_BELOW_TOP_M`: that much below its top), the palm facing as :attr:`ReachToy.blend`
@@ -452,6 +458,9 @@ class CrawlToTarget:
         self._psi0 = 0.0
         self._turn = 0.0
         self._seen_toy = False
+        self._search_way: int | None = None
+        self._search_psi = 0.0
+        self._search_turned = 0.0
         self.turn_log: list[tuple[float, float]] = []
         """(t s, the turn input the heading error asks for) at every change."""
 
@@ -474,12 +483,20 @@ class CrawlToTarget:
         if tr is None and self._seen_toy:
             self._out = "failed: the toy was lost from the map"
         self._seen_toy = self._seen_toy or tr is not None
-        if tr is None:  # straight on, looking for it, round the obstacles already seen
+        if tr is None and self._search_way is None:
+            if np.linalg.norm(p - self._start_xy) > SEARCH_M:  # turn, looking for it
+                self._search_way = self._hidden_side(p, psi)
+                self._search_psi = psi
+        if tr is None and self._search_way is not None:
+            self._search_turned += abs(_wrap(psi - self._search_psi))
+            self._search_psi = psi
+            wanted = psi + self._search_way * BEHIND
+            if self._search_turned > SEARCH_TURN_RAD:
+                self._out = "failed: the toy was never seen"
+        elif tr is None:  # straight on, looking for it, round the obstacles already seen
             ahead = self._start_xy + SEARCH_M * np.array([math.cos(self._psi0),
                                                           math.sin(self._psi0)])  # fmt: skip
             wanted = nav.planner.heading(p, ahead, nav.peaks())
-            if np.linalg.norm(p - self._start_xy) > SEARCH_M:
-                self._out = "failed: the toy was never seen"
         else:
             wanted = nav.planner.heading(p, tr.xy, nav.peaks())
             hw = nav.catalogue[tr.marker_id].half_width
@@ -510,6 +527,15 @@ class CrawlToTarget:
         else:
             yaw = 0.5 * err + SCAN_YAW * math.sin(2 * math.pi * t / SCAN_PERIOD_S)
         return nav.gaze(targets, reading, yaw)
+
+    def _hidden_side(self, p: np.ndarray, psi: float) -> int:
+        """+1 (left) or -1 (right): the side of the nearest mapped obstacle (left if none)."""
+        peaks = self.nav.peaks()
+        if not peaks:
+            return 1
+        near = min(peaks, key=lambda k: float(np.linalg.norm(np.asarray(k.xy) - p)))
+        d = np.asarray(near.xy) - p
+        return 1 if math.cos(psi) * d[1] - math.sin(psi) * d[0] >= 0 else -1
 
     def outcome(self) -> str | None:
         return self._out
