@@ -546,25 +546,25 @@ class TransitionPhase:
     ``transitions.yaml`` name) as a phase: done when its last keyframe's conditions held,
     failed with its reason when a keyframe timed out."""
 
-    def __init__(self, name: str, nav: Navigation | None = None) -> None:
+    def __init__(self, name: str) -> None:
         self.transition = PostureTransition(name)
-        self.nav = nav
-        """Given: its ``facing`` is set to the heading at the start (the seated robot's)."""
 
     def start(self, robot: Robot, reading: Reading) -> None:
-        if self.nav is not None:
-            self.nav.facing = self.nav.point(reading)[1]
         self.transition.start(robot, reading)
 
     def update(self, reading: Reading) -> np.ndarray:
         return self.transition.update(reading)
 
     def outcome(self) -> str | None:
-        if self.transition.succeeded:
-            return "done"
-        if self.transition.failure is not None:
-            return f"failed: {self.transition.failure}"
-        return None
+        return _transition_outcome(self.transition)
+
+
+def _transition_outcome(tr: PostureTransition) -> str | None:
+    if tr.succeeded:
+        return "done"
+    if tr.failure is not None:
+        return f"failed: {tr.failure}"
+    return None
 
 
 def _wrap(a: float) -> float:
@@ -666,14 +666,7 @@ class RiseFacing:
         return self.transition.update(reading)
 
     def outcome(self) -> str | None:
-        tr = self.transition
-        if tr is None:
-            return None
-        if tr.succeeded:
-            return "done"
-        if tr.failure is not None:
-            return f"failed: {tr.failure}"
-        return None
+        return None if self.transition is None else _transition_outcome(self.transition)
 
 
 class StopCrawl:
