@@ -408,6 +408,13 @@ class Navigation:
         return out
 
 
+def _look_round(nav: Navigation, hold: PostureHold, reading: Reading, elapsed: float,
+                pitch: float = NECK_PITCH) -> np.ndarray:  # fmt: skip
+    nav.see(reading)
+    yaw = LOOK_YAW * math.sin(2 * math.pi * elapsed / LOOK_S)
+    return nav.gaze(hold.update(reading), reading, yaw, pitch=pitch)
+
+
 class LookAround:
     """Hold all fours and sweep the neck's yaw once (:data:`LOOK_S`), mapping the room."""
 
@@ -424,10 +431,7 @@ class LookAround:
 
     def update(self, reading: Reading) -> np.ndarray:
         self._t = reading.time
-        self.nav.see(reading)
-        s = (reading.time - self._t0) / LOOK_S
-        yaw = LOOK_YAW * math.sin(2 * math.pi * s)
-        return self.nav.gaze(self.hold.update(reading), reading, yaw)
+        return _look_round(self.nav, self.hold, reading, reading.time - self._t0)
 
     def outcome(self) -> str | None:
         if self._t - self._t0 < LOOK_S:
@@ -646,10 +650,8 @@ class RiseFacing:
 
     def update(self, reading: Reading) -> np.ndarray:
         if self.transition is None and reading.time - self._t0 < LOOK_S:
-            self.nav.see(reading)
-            yaw = LOOK_YAW * math.sin(2 * math.pi * (reading.time - self._t0) / LOOK_S)
-            out = self.nav.gaze(self.hold.update(reading), reading, yaw,
-                                pitch=SEATED_NECK_PITCH)  # fmt: skip
+            out = _look_round(self.nav, self.hold, reading, reading.time - self._t0,
+                                      pitch=SEATED_NECK_PITCH)  # fmt: skip
             self._last = out
             return out
         if self.transition is None:
