@@ -234,8 +234,8 @@ def test_a_score_whose_arms_would_cross_is_refused_before_playing() -> None:
 @pytest.mark.xfail(
     strict=True,
     reason="issue 18: random score 2 (tempo 1.0, passes the "
-    "crossing check) is heard on 76 % of its beats with 42 extra hits and 193 "
-    "rim hits in 20 s (icub-cpg drum --random-score 2 --duration 20)",
+    "crossing check) is heard on 78 % of its beats with 31 extra hits, 95 rim hits and "
+    "arms meeting at 108 N in 20 s (icub-cpg drum --random-score 2 --duration 20)",
 )
 def test_a_random_score_that_passes_the_check_is_played_on_time() -> None:
     from icub_cpg.behaviors.score import random_score

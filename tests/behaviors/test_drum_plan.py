@@ -132,7 +132,8 @@ def test_sticks_crossing_at_once_are_refused_naming_beat_and_bodies(planner) -> 
                          "right_arm": ["tom", "rest"]})  # fmt: skip
     why = score_conflicts(cross, planner, _nominal(planner))
     assert why and why[0].startswith("beat 1 (left_arm snare, right_arm tom): l_hand and r_hand")
-    assert score_conflicts(random_score(0), planner, _nominal(planner))[0].startswith("beat 1 ")
+    r0 = random_score(0)
+    assert score_conflicts(r0, planner.for_score(r0), _nominal(planner))[0].startswith("beat 1 ")
 
 
 def test_an_arm_waits_out_of_the_way_of_the_other(planner) -> None:
@@ -142,6 +143,7 @@ def test_an_arm_waits_out_of_the_way_of_the_other(planner) -> None:
     from icub_cpg.behaviors.score import random_score
 
     score, pos = random_score(12), _nominal(planner)
+    planner = planner.for_score(score)
     assert (score.beat("left_arm", 3), score.beat("right_arm", 3)) == ("rest", "tom")
     over_snare = planner.stroke("left_arm", "snare", pos["snare"]).top
     wait = wait_pose(score, planner, pos, "left_arm", 3)
@@ -154,3 +156,30 @@ def test_an_arm_waits_out_of_the_way_of_the_other(planner) -> None:
         q[jn.idx[jn.part_idx["right_arm"]]] = right
         assert planner.kin.clearance(q, "left_arm", 1.0)[0] >= CLEAR_M
     assert score_conflicts(score, planner, pos) == []
+
+
+def test_an_arm_plays_every_drum_of_its_score_from_one_hover_height(planner) -> None:
+    # the left stick plays the tom and the crash, 15 cm higher: both strokes start 12 cm over
+    # the crash, so the move from the tom passes over the crash's edge, not under it
+    from icub_cpg.behaviors.score import parse_score
+
+    score = parse_score({"tempo": 1.0, "left_arm": ["tom", "crash"],
+                         "right_arm": ["snare", "rest"]})  # fmt: skip
+    p = planner.for_score(score)
+    kit = planner.kit
+    hover = kit["crash"].pos[2] + ARM_TOP
+    assert kit["crash"].pos[2] - kit["tom"].pos[2] > 0.1
+    for drum in ("tom", "crash"):
+        s = p.stroke("left_arm", drum, kit[drum].pos)
+        assert _tip(p, "left_arm", s.top)[2] == pytest.approx(hover, abs=IK_TOLERANCE)
+        bottom = kit[drum].pos[2] - ARM_DEPTH
+        assert _tip(p, "left_arm", s.goal + s.delta)[2] == pytest.approx(bottom, abs=IK_TOLERANCE)
+        assert s.rise == pytest.approx(hover - kit[drum].pos[2])
+    s = p.stroke("right_arm", "snare", kit["snare"].pos)  # plays the snare only
+    assert s.rise == ARM_TOP
+    assert _tip(p, "right_arm", s.top)[2] == pytest.approx(kit["snare"].pos[2] + ARM_TOP,
+                                                          abs=IK_TOLERANCE)  # fmt: skip
+    # strokes of the other score are not reused where the height changed
+    tom_plain = planner.stroke("left_arm", "tom", kit["tom"].pos)
+    assert tom_plain.rise == ARM_TOP
+    assert p.stroke("left_arm", "tom", kit["tom"].pos) is not tom_plain

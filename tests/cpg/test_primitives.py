@@ -296,6 +296,29 @@ def test_drum_hit_freeze_holds_and_resumes_in_phase() -> None:
     assert hit.state["x"][0] == pytest.approx(ref.state["x"][0], abs=0.01)
 
 
+def test_thaw_ends_a_freeze_where_the_dof_is_and_the_rest_goes_to_the_goal() -> None:
+    mp = MotorPrimitives(n=1, dt=DT)
+    mp.set(mu=0.09, omega=2 * np.pi, goal=0.1)
+    mp.state["x"][:] = 0.4
+    mp.run(4.0)
+    prev = mp.state["x"][0]
+    while not (mp.state["x"][0] - 0.1 > 0.25 and mp.state["x"][0] < prev):  # past the top
+        prev = mp.state["x"][0]
+        mp.step()
+    mp.freeze(np.array([True]))
+    mp.run(0.05)
+    x_held = mp.state["x"][0]
+    # a rest: the rhythm off and a new goal below the held position; the freeze's copy, going
+    # down to it, never comes back past the held position (without thaw: held for good)
+    mp.set(mu=-0.09, a=10.0 / 0.09, goal=-0.3)
+    mp.thaw(np.array([True]))
+    assert not mp.frozen[0]
+    x = [mp.step()[0] for _ in range(int(2.0 / DT))]
+    assert abs(x[0] - x_held) < 0.01  # no jump
+    assert np.max(np.abs(np.diff(x))) < 0.01
+    assert x[-1] == pytest.approx(-0.3, abs=0.005)  # it got to the goal
+
+
 def test_eq15_goal_follows_source_during_swing_only() -> None:
     mp = MotorPrimitives(n=2, dt=DT)
     mp.set(mu=[0.04, -1.0], omega=np.pi, goal=[0.0, 0.3], slave_to=[-1, 0], slave_gain=[0, 2.0])

@@ -178,7 +178,7 @@ class DrumBehavior:
         joints = DrumJoints.of(robot, self.dofs, reading.q)
         instruments = find(robot, Instruments)
         kit = {d.name: d for d in (instruments.drum_kit() if instruments is not None else ())}
-        planner = StrokePlanner(robot.kinematics, joints, kit)
+        planner = StrokePlanner(robot.kinematics, joints, kit).for_score(self.score)
         return score_conflicts(self.score, planner, {n: d.pos for n, d in kit.items()})
 
     def start(self, robot: Robot, reading: Reading) -> None:
@@ -209,7 +209,7 @@ class DrumBehavior:
         self._p = p = _Playing(
             joints=joints,
             tracker=tracker,
-            planner=StrokePlanner(kin, joints, tracker.kit),
+            planner=StrokePlanner(kin, joints, tracker.kit).for_score(self.score),
             timing=ContactTiming(self.timing_gain),
             beats=BeatSchedule.starting(self.score, float(bar0)),
             mp=mp,
@@ -236,6 +236,7 @@ class DrumBehavior:
         """Play ``score`` from the next bar; returns the clock time (cycles) it starts at."""
         p = self._playing
         start = p.beats.change(score, p.clock.c)
+        p.planner = p.planner.for_score(score)
         if self.log is not None:
             self.log.score_changes.append((self.t, start))
         return start
@@ -255,6 +256,10 @@ class DrumBehavior:
             dr.goal[ii] = p.gaze
             self._push()
             return
+        if p.prev_beat[part] != what:  # another drum or a rest: a freeze's hold ends here
+            mask = np.zeros(len(self.dofs), dtype=bool)
+            mask[ii] = True
+            p.mp.thaw(mask)
         if what == REST:
             if part in ARMS:  # the next drum's top, unless the other stick plays there
                 dr.goal[ii] = wait_pose(seg.score, p.planner, p.tracker.est, part, j)
@@ -359,7 +364,7 @@ class DrumBehavior:
         try:
             score = load_score(self.score_file)
             p = self._playing
-            why = score_conflicts(score, p.planner, p.tracker.est)
+            why = score_conflicts(score, p.planner.for_score(score), p.tracker.est)
             if why:
                 raise ScoreError(f"{self.score_file}: the robot cannot play this score: "
                                  + "; ".join(why))  # fmt: skip

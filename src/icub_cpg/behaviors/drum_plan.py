@@ -38,7 +38,10 @@ ELBOW_OUT_JOINT: dict[str, str] = {
 """The joint that swings each elbow away from the body: shoulder roll (abduction)."""
 
 ARM_TOP, ARM_DEPTH = 0.12, 0.03
-"""Stick stroke (m): from 12 cm above the head to 3 cm below it (the head stops it)."""
+"""Stick stroke (m): from at least 12 cm above the head to 3 cm below it (the head stops it).
+An arm's strokes all start at one height, its hover plane: ``ARM_TOP`` above the highest head
+it plays in the score (:meth:`StrokePlanner.for_score`), so that a stick moving from a low
+drum to a high one (a snare to a cymbal) passes over the high one's edge, not under it."""
 PEDAL_TOP, PEDAL_DEPTH = 0.03, 0.03
 """Foot stroke (m): from 3 cm above the pedal (the rest posture's gap) to 3 cm into it."""
 SPOT = 0.4
@@ -78,6 +81,9 @@ TIMING_WINDOW = 0.08
 """Only hits this close (s) to their beat correct the learned lag."""
 LAG_RANGE = (-0.1, 0.2)
 """Bounds (s) of a learned lag: a few odd hits cannot move strokes a large part of a beat."""
+
+ARMS = ("left_arm", "right_arm")
+"""The score parts that hold sticks."""
 
 StrokeKey = tuple[str, str, str]
 """A kind of stroke: (part, the part's previous beat, drum)."""
@@ -130,6 +136,8 @@ class Stroke:
     contact: float
     target: np.ndarray
     error: float
+    rise: float = ARM_TOP
+    """Height (m) of the striking point above the head at the stroke's top."""
     clearance: float = math.inf
     """Smallest distance (m, at most ``CLEAR_M``) from the arm to the rest of the body at the
     stroke's top and where its tip meets the head, the other limbs at their start (``inf``
@@ -149,6 +157,22 @@ class StrokePlanner:
     joints: DrumJoints
     kit: Mapping[str, DrumInfo]
     strokes: dict[tuple[str, str], Stroke] = field(default_factory=dict)
+    hover: dict[str, float] = field(default_factory=dict)
+    """Per arm, the height (m, root frame) of its strokes' tops; an arm not named starts each
+    stroke :data:`ARM_TOP` above its drum's head."""
+
+    def for_score(self, score: Score) -> StrokePlanner:
+        """A planner for ``score``: each arm's hover plane :data:`ARM_TOP` above the highest
+        head (``kit`` heights) it plays; the strokes planned here that still apply are kept."""
+        hover = {}
+        for arm in ARMS:
+            zs = [float(self.kit[d].pos[2]) for k in range(score.bar)
+                  if (d := score.beat(arm, k)) in self.kit]  # fmt: skip
+            if zs:
+                hover[arm] = max(zs) + ARM_TOP
+        kept = {k: s for k, s in self.strokes.items()
+                if k[0] not in ARMS or hover.get(k[0]) == self.hover.get(k[0])}  # fmt: skip
+        return StrokePlanner(self.kin, self.joints, self.kit, kept, hover)
 
     def stroke(self, part: str, drum: str, pos: np.ndarray) -> Stroke:
         """``part``'s stroke on ``drum`` whose head is now at ``pos`` (root frame, m)."""
@@ -168,6 +192,8 @@ class StrokePlanner:
         joints = PART_DOFS[part]
         pedal = self.kit[drum].kind == "pedal"
         top, depth = (PEDAL_TOP, PEDAL_DEPTH) if pedal else (ARM_TOP, ARM_DEPTH)
+        if not pedal and part in self.hover:
+            top = max(top, self.hover[part] - float(pos[2]))
         ji = jn.idx[jn.part_idx[part]]
         seed = jn.q_start.copy()
         if not pedal:
@@ -209,7 +235,8 @@ class StrokePlanner:
         _, e, c, q_top, q_bot = best
         a, b = q_top[ji], q_bot[ji]
         goal, delta = (a + b) / 2, (b - a) / 2
-        return Stroke(goal, delta, self._contact(part, goal, delta, pos), target.copy(), e, c)
+        contact = self._contact(part, goal, delta, pos)
+        return Stroke(goal, delta, contact, target.copy(), e, top, c)
 
     def _contact(self, part: str, goal: np.ndarray, delta: np.ndarray, pos: np.ndarray) -> float:
         """Cycles from the striking point crossing the head's height to the stroke's lowest
@@ -268,9 +295,6 @@ class ContactTiming:
             lag = self.stroke.get(key, self.limb[part]) - max(self.gain, 1.0 / n) * err
             self.stroke[key] = float(np.clip(lag, lo, hi))
         self.limb[part] = float(np.clip(self.limb[part] - self.gain * err, lo, hi))
-
-
-ARMS = ("left_arm", "right_arm")
 
 
 def _drum_near(score: Score, arm: str, beat: int, step: int) -> str | None:
@@ -341,7 +365,7 @@ def arm_poses(
 def stroke_poses(s: Stroke) -> tuple[np.ndarray, np.ndarray]:
     """A stroke's top and the pose where its tip meets the head (the head stops the stick
     there: the bottom, :data:`ARM_DEPTH` below, is never reached), the limb's DoFs (rad)."""
-    return s.top, _at_head(s.top, s.goal + s.delta, ARM_TOP, ARM_DEPTH)
+    return s.top, _at_head(s.top, s.goal + s.delta, s.rise, ARM_DEPTH)
 
 
 def _at_head(q_top: np.ndarray, q_bot: np.ndarray, top: float, depth: float) -> np.ndarray:

@@ -436,6 +436,15 @@ class MotorPrimitives:
         S[:, K.FCOUNT, :][m] = 0.0
         S[:, K.FROZEN, :][m] = 1.0
 
+    def thaw(self, mask: ArrayLike) -> None:
+        """End a freeze where the DoFs are: each goes on from its held position at rest
+        (``z`` = 0: at an extreme of its rhythm, no velocity; no jump), not from the unperturbed
+        copy's phase.  For a manager that gives a frozen DoF something else to do (another
+        goal, a rest), which the copy's phase no longer describes."""
+        m = self._mask("mask", mask) & (self._S[:, K.FROZEN, :] > 0.5)
+        self._S[:, K.Z, :][m] = 0.0
+        self._S[:, K.FROZEN, :][m] = 0.0
+
     def release(self, mask: ArrayLike) -> None:
         """End a freeze now: the state jumps to the unperturbed copy."""
         m = self._mask("mask", mask) & (self._S[:, K.FROZEN, :] > 0.5)
