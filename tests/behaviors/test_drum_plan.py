@@ -183,3 +183,19 @@ def test_an_arm_plays_every_drum_of_its_score_from_one_hover_height(planner) -> 
     tom_plain = planner.stroke("left_arm", "tom", kit["tom"].pos)
     assert tom_plain.rise == ARM_TOP
     assert p.stroke("left_arm", "tom", kit["tom"].pos) is not tom_plain
+
+
+def test_a_stroke_from_a_higher_hover_keeps_the_arms_pose(planner) -> None:
+    # the right arm's snare stroke from the ride's hover plane (27 cm over the snare): its
+    # first answer touches the chest; a little more abduction clears it, where random seeds
+    # had rolled the shoulder out by 1.1 rad
+    from icub_cpg.behaviors.drum_plan import MEET_M
+
+    kit = planner.kit
+    high = StrokePlanner(planner.kin, planner.joints, kit,
+                         hover={"right_arm": kit["ride"].pos[2] + ARM_TOP})  # fmt: skip
+    s = high.stroke("right_arm", "snare", kit["snare"].pos)
+    nominal = planner.stroke("right_arm", "snare", kit["snare"].pos)
+    assert s.error < IK_TOLERANCE and s.clearance >= MEET_M
+    assert s.rise > ARM_TOP + 0.1
+    assert np.max(np.abs(s.goal - nominal.goal)) < 0.3

@@ -65,9 +65,14 @@ MEET_M = 0.0
 again from another IK seed, up to :data:`CLEAR_ATTEMPTS` seeds, the clearest kept (a clear
 first answer is kept as before: a stroke re-planned from its old top stays near it); two
 poses of a score whose arms meet cannot be played."""
-CLEAR_ATTEMPTS = 8
+CLEAR_ATTEMPTS = 10
 """IK seeds tried for a stroke while its arm meets the body (the first :data:`IK_ATTEMPTS`
 first)."""
+ABDUCT_STEPS = (0.15, 0.3)
+"""Extra shoulder abduction (rad) of the seeds tried after the first one meets the body,
+before random seeds: an elbow a little further out clears the chest with the arm's pose
+otherwise kept (random seeds found the right arm's snare stroke from a 27 cm hover with the
+shoulder rolled out by 1.1 rad and yawed by 0.6: a second-long move from the ride)."""
 PATH_SAMPLES = 4
 """Points checked along an arm's move from one beat's pose to the next (joint space)."""
 CONTACT_SAMPLES = 64
@@ -208,9 +213,15 @@ class StrokePlanner:
         clear = kin if isinstance(kin, Clearance) and part in ELBOW_OUT_JOINT else None
         best = None
         met = False
+        first = seed.copy()
+        steps = ABDUCT_STEPS if part in ELBOW_OUT_JOINT else ()
         for attempt in range(CLEAR_ATTEMPTS if clear is not None else IK_ATTEMPTS):
-            if attempt:
-                rng = np.random.default_rng(attempt)
+            if 0 < attempt <= len(steps):
+                seed = first.copy()
+                ni = jn.names.index(ELBOW_OUT_JOINT[part])
+                seed[jn.idx[ni]] = min(seed[jn.idx[ni]] + steps[attempt - 1], jn.hi[ni])
+            elif attempt:
+                rng = np.random.default_rng(attempt - len(steps))
                 seed = jn.q_start.copy()
                 seed[ji] = rng.uniform(jn.lo[jn.part_idx[part]], jn.hi[jn.part_idx[part]])
             q_top = kin.solve(frame, pos + top * up, seed, joints)
