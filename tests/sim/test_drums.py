@@ -82,3 +82,38 @@ def test_move_drum_refuses_a_fixed_body_and_a_bad_shift(model) -> None:
         move_drum(model, data, "root_link", 0.01, 0.0)
     with pytest.raises(ValueError, match="dz"):
         move_drum(model, data, "snare", 0.0, 0.0, dz=np.inf)
+
+
+def test_two_sticks_striking_one_head_are_two_hits_each_of_its_limb() -> None:
+    # both sticks play the snare (each on its own side of the head, drum_plan.SPOT): the left
+    # lands and stays on the head, the right lands 0.3 s later while the head is still held
+    from icub_cpg.behaviors.drum_plan import DrumJoints, StrokePlanner
+    from icub_cpg.robot.icub import DRUM_DOFS
+    from icub_cpg.sim.robot import SimRobot
+    from icub_cpg.sim.worlds import DrumStand
+
+    robot = SimRobot(DrumStand(), seed=0)
+    reading = robot.read()
+    jn = DrumJoints.of(robot, DRUM_DOFS, reading.q)
+    planner = StrokePlanner(robot.kinematics, jn, {d.name: d for d in robot.drum_kit()})
+    strokes = {arm: planner.stroke(arm, "snare", planner.kit["snare"].pos)
+               for arm in ("left_arm", "right_arm")}  # fmt: skip
+    q = np.asarray(reading.q, float).copy()
+
+    def pose(arm: str, which: np.ndarray) -> None:
+        q[jn.idx[jn.part_idx[arm]]] = which
+
+    for arm, s in strokes.items():
+        pose(arm, s.top)
+    robot.command(q)
+    robot.advance(1.0)
+    robot.heard()
+    pose("left_arm", strokes["left_arm"].goal + strokes["left_arm"].delta)
+    robot.command(q)
+    robot.advance(0.3)
+    pose("right_arm", strokes["right_arm"].goal + strokes["right_arm"].delta)
+    robot.command(q)
+    robot.advance(0.3)
+    hits = [h for h in robot.heard() if h.drum == "snare"]
+    assert [h.part for h in hits] == ["left_arm", "right_arm"]
+    assert 0.25 < hits[1].time - hits[0].time < 0.4

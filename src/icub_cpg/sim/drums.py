@@ -115,13 +115,21 @@ class HitDetector:
                               for n in self.names] if zone == "rim" else [],
                              dtype=int)  # fmt: skip
         self._armed = np.ones(len(self.names), dtype=bool)
+        self.force = np.zeros(len(self.names))
+        """Each drum's force (N) at the last :meth:`update`, in the order of ``names``."""
         self.hits: list[tuple[str, float, float]] = []
+
+    @property
+    def armed(self) -> np.ndarray:
+        """Per drum (order of ``names``): True once it was left, ready for the next hit."""
+        return self._armed.copy()
 
     def update(self, data: mujoco.MjData) -> list[tuple[str, float, float]]:
         """Call after each step; returns the new hits as (name, time, force)."""
         f = data.sensordata[self._adr]
         if self.zone == "rim":
             f = data.sensordata[self._pad] - f  # below 0 only by round-off: "left" either way
+        self.force = f
         armed = self._armed
         armed |= f <= self.REARM * self.threshold
         onset = armed & (f > self.threshold)

@@ -231,6 +231,8 @@ class SimRobot:
         m = self.model
         self.hit_detector = HitDetector(m, threshold=self.HIT_THRESHOLD)
         self._last_hit = dict.fromkeys(self.hit_detector.names, -np.inf)
+        # per drum, the limbs that struck it since it was last left (re-armed)
+        self._striking: dict[str, set[str | None]] = {n: set() for n in self.hit_detector.names}
         self._shell = {m.geom(f"{n}_shell").id: n for n in self.hit_detector.names}
         # body-name parts of an arm and a leg (after the l_ / r_ side): a geom of one of these
         # bodies belongs to that limb, and a hit it makes is the limb's
@@ -252,25 +254,44 @@ class SimRobot:
 
     def _detect_hits(self, d: mujoco.MjData) -> None:
         det = self.hit_detector
+        before = det.force
         for name, t, _force in det.update(d):
             if t - self._last_hit[name] < self.HIT_MASK:
                 continue
             self._last_hit[name] = t
-            hit = Hit(name, t, self._hit_part(d, name))
-            self._hits.append(hit)
-            self.hit_log.append(hit)
+            part = self._hit_part(d, name)
+            self._striking[name] = {part}
+            self._hear(Hit(name, t, part))
+        # a second limb striking a head another one holds: its force jumps by more than the
+        # threshold within one step, and the limb is not one that struck it since it was left
+        jump = ~det.armed & (det.force - before > det.threshold)
+        for i in np.flatnonzero(jump):
+            name = det.names[i]
+            for part, force in self._parts_on(d, name).items():
+                if force > det.threshold and part not in self._striking[name]:
+                    self._striking[name].add(part)
+                    self._hear(Hit(name, float(d.time), part))
 
-    def _hit_part(self, d: mujoco.MjData, drum: str) -> str | None:
-        """The body part in contact with ``drum``'s shell (largest normal force), if any."""
-        best, part = 0.0, None
+    def _hear(self, hit: Hit) -> None:
+        self._hits.append(hit)
+        self.hit_log.append(hit)
+
+    def _parts_on(self, d: mujoco.MjData, drum: str) -> dict[str, float]:
+        """Normal force (N) of each limb in contact with ``drum``'s shell."""
+        out: dict[str, float] = {}
         force = np.zeros(6)
         for i, c in enumerate(d.contact[: d.ncon]):
             for a, b in ((c.geom1, c.geom2), (c.geom2, c.geom1)):
                 if self._shell.get(a) == drum and b in self._geom_part:
                     mujoco.mj_contactForce(self.model, d, i, force)
-                    if force[0] > best:
-                        best, part = force[0], self._geom_part[b]
-        return part
+                    part = self._geom_part[b]
+                    out[part] = out.get(part, 0.0) + float(force[0])
+        return out
+
+    def _hit_part(self, d: mujoco.MjData, drum: str) -> str | None:
+        """The body part in contact with ``drum``'s shell (largest normal force), if any."""
+        forces = self._parts_on(d, drum)
+        return max(forces, key=forces.__getitem__) if forces else None
 
     def drum_kit(self) -> tuple[DrumInfo, ...]:
         """The drums and pedals of the DrumStand, nominal positions in the root frame."""
