@@ -38,9 +38,12 @@ def test_every_drum_and_pedal_is_named_once(model) -> None:
 def test_a_held_stick_is_one_hit_and_a_new_stroke_after_leaving_is_another(model) -> None:
     data = mujoco.MjData(model)
     det = HitDetector(model, threshold=1.0)
-    # (time s, force N on the snare head) -> new hits expected
+    # (time s, force N on the snare head) -> new hits expected: a press that wobbles, contact
+    # lost for a step (a held stick's flicker), then left for REARM_S and struck again
     steps = [(0.00, 0.0, 0), (0.01, 1.5, 1), (0.02, 3.0, 0), (0.03, 0.5, 0), (0.04, 1.2, 0),
-             (0.05, 0.05, 0), (0.06, 1.1, 1)]  # fmt: skip
+             (0.05, 0.05, 0), (0.052, 1.1, 0), (0.06, 0.0, 0), (0.07, 0.05, 0), (0.08, 0.0, 0),
+             (0.09, 1.1, 1)]  # fmt: skip
+    assert det.REARM_S == pytest.approx(0.02)
     for t, force, expected in steps:
         _press(model, data, "drum_snare", force, t)
         new = det.update(data)
@@ -48,7 +51,7 @@ def test_a_held_stick_is_one_hit_and_a_new_stroke_after_leaving_is_another(model
         if new:
             assert new[0] == ("snare", t, force)
     assert drum_forces(model, data)["snare"] == pytest.approx(1.1)
-    assert [h[1] for h in det.hits] == [0.01, 0.06]
+    assert [h[1] for h in det.hits] == [0.01, 0.09]
 
 
 def test_the_rim_zone_counts_the_pad_force_outside_the_head(model) -> None:

@@ -98,7 +98,12 @@ class HitDetector:
     """
 
     REARM = 0.1
-    """Fraction of ``threshold`` below which a drum counts as left (re-armed)."""
+    """Fraction of ``threshold`` below which a drum counts as left (re-armed) ..."""
+    REARM_S = 0.02
+    """... for at least this long (s): a stick resting on a head after its stroke (the Eq 1-2
+    freeze) loses and regains contact for a step or two as its press fades, which is not a
+    stroke (a crash with the left stick held on it: 2 extra hits 56 and 88 ms after the
+    real one); a stick that leaves and strikes again is away for 0.1 s or more."""
 
     def __init__(self, model: mujoco.MjModel, threshold: float = 1.0, zone: str = "head"):
         self.threshold = finite("threshold", threshold, 0.0)
@@ -115,6 +120,7 @@ class HitDetector:
                               for n in self.names] if zone == "rim" else [],
                              dtype=int)  # fmt: skip
         self._armed = np.ones(len(self.names), dtype=bool)
+        self._low_from = np.full(len(self.names), -np.inf)  # since when (s) each is below REARM
         self.force = np.zeros(len(self.names))
         """Each drum's force (N) at the last :meth:`update`, in the order of ``names``."""
         self.hits: list[tuple[str, float, float]] = []
@@ -130,8 +136,11 @@ class HitDetector:
         if self.zone == "rim":
             f = data.sensordata[self._pad] - f  # below 0 only by round-off: "left" either way
         self.force = f
+        t = float(data.time)
+        low = f <= self.REARM * self.threshold
+        self._low_from = np.where(low, np.minimum(self._low_from, t), np.inf)
         armed = self._armed
-        armed |= f <= self.REARM * self.threshold
+        armed |= t - self._low_from >= self.REARM_S - 1e-9
         onset = armed & (f > self.threshold)
         if not onset.any():
             return []
