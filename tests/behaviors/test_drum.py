@@ -120,12 +120,12 @@ def test_detector_hears_one_hit_per_contact() -> None:
     adr = model.sensor_adr[model.sensor("drum_snare").id]
     data = SimpleNamespace(sensordata=np.zeros(model.nsensordata), time=0.0)
     held = [0.0, 9.0, 4.0, 1.1, 0.9, 1.13, 0.75, 1.2, 2.4, 1.0]  # one stroke, then held
-    again = [0.3, 0.0, 0.0, 8.0, 3.0, 0.0]  # lifted off, struck again
+    again = [0.3] + [0.0] * 11 + [8.0, 3.0, 0.0]  # lifted off for 20 ms, struck again
     for k, f in enumerate(held + again):
         data.time = 0.002 * k
         data.sensordata[adr] = f
         det.update(data)
-    assert [(n, round(t, 3)) for n, t, _ in det.hits] == [("snare", 0.002), ("snare", 0.026)]
+    assert [(n, round(t, 3)) for n, t, _ in det.hits] == [("snare", 0.002), ("snare", 0.044)]
     # dual-zone pads: a strike on the head loads both sensors, one on the rim only the pad's
     rim, head = HitDetector(model, threshold=1.0, zone="rim"), HitDetector(model, threshold=1.0)
     pad = model.sensor_adr[model.sensor("pad_snare").id]
@@ -231,16 +231,29 @@ def test_a_score_whose_arms_would_cross_is_refused_before_playing() -> None:
         drum_once(random_score(0), 5.0, vision=False)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="issue 18: random score 2 (tempo 1.0, passes the "
-    "crossing check) is heard on 78 % of its beats with 31 extra hits, 95 rim hits and "
-    "arms meeting at 108 N in 20 s (icub-cpg drum --random-score 2 --duration 20)",
-)
-def test_a_random_score_that_passes_the_check_is_played_on_time() -> None:
+@pytest.fixture(scope="module")
+def random_score_2() -> dict:
     from icub_cpg.behaviors.score import random_score
     from icub_cpg.runs.drum import drum_once
 
-    res = drum_once(random_score(2), 10.0, vision=False).result
+    return drum_once(random_score(2), 10.0, vision=False).result
+
+
+def test_a_random_score_that_passes_the_check_is_heard_in_full(random_score_2) -> None:
+    # random score 2 (tempo 1.0): the left stick moves between the tom and the crash, 15 cm
+    # higher, the right one between the snare, the tom and the ride
+    res = random_score_2
     assert res["self_contact_peak_n"] <= 5.0
     assert res["hit_rate"] >= 0.98 and res["extra"] <= 0.02 * res["scheduled"]
+    assert len(res["rim_hits"]) <= 0.02 * res["scheduled"]
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="issue 18: random score 2 in its first 10 s is heard with a timing error of median "
+    "31 ms and p95 94 ms (targets 20 and 50 ms): the lags of its many kinds of stroke are "
+    "still being learned",
+)
+def test_a_random_score_that_passes_the_check_is_played_on_time(random_score_2) -> None:
+    timing = random_score_2["timing_error_ms"]
+    assert timing["median"] <= 20.0 and timing["p95"] <= 50.0
