@@ -104,19 +104,19 @@ def _nominal(planner: StrokePlanner) -> dict[str, np.ndarray]:
 
 
 def test_no_stroke_lets_its_arm_meet_the_body(planner) -> None:
-    from icub_cpg.behaviors.drum_plan import MEET_M, stroke_poses
+    from icub_cpg.behaviors.drum_plan import STROKE_CLEAR_M, stroke_poses
 
     for part, drums in (("left_arm", ("snare", "tom", "crash")),
                         ("right_arm", ("snare", "tom", "ride"))):  # fmt: skip
         for drum in drums:
             s = planner.stroke(part, drum, planner.kit[drum].pos)
-            assert s.clearance >= MEET_M, (part, drum)
+            assert s.clearance >= STROKE_CLEAR_M, (part, drum)
             jn = planner.joints
             for pose in stroke_poses(s):
                 q = jn.q_start.copy()
                 q[jn.idx[jn.part_idx[part]]] = pose
                 gap, a, b = planner.kin.clearance(q, part, 1.0)  # measured again, uncapped
-                assert MEET_M <= gap < 1.0 and a and b
+                assert STROKE_CLEAR_M <= gap < 1.0 and a and b
 
 
 def test_sticks_crossing_at_once_are_refused_naming_beat_and_bodies(planner) -> None:

@@ -65,6 +65,11 @@ MEET_M = 0.0
 again from another IK seed, up to :data:`CLEAR_ATTEMPTS` seeds, the clearest kept (a clear
 first answer is kept as before: a stroke re-planned from its old top stays near it); two
 poses of a score whose arms meet cannot be played."""
+STROKE_CLEAR_M = 0.01
+"""A stroke is planned again (as for :data:`MEET_M`) while its arm comes nearer than this (m)
+to the rest of the body: the servos follow a stroke within a centimetre or two, and the right
+elbow of the nominal snare stroke, planned 1 mm from the chest, struck it at 170-360 N
+(random scores 103, 104, 109)."""
 CLEAR_ATTEMPTS = 10
 """IK seeds tried for a stroke while its arm meets the body (the first :data:`IK_ATTEMPTS`
 first)."""
@@ -237,10 +242,11 @@ class StrokePlanner:
                 c = min(clear.clearance(q, part, CLEAR_M)[0] for q in (q_top, q_head))
             # the first seed whose answer hits the head and keeps clear of the body; else the
             # one that hits it clearest, else the nearest miss
-            rank = (e < IK_TOLERANCE and c >= MEET_M, e < IK_TOLERANCE, min(c, CLEAR_M), -e)
+            rank = (e < IK_TOLERANCE and c >= STROKE_CLEAR_M, e < IK_TOLERANCE,
+                    min(c, CLEAR_M), -e)  # fmt: skip
             if best is None or rank > best[0]:
                 best = (rank, e, c, q_top, q_bot)
-            met = met or c < MEET_M
+            met = met or c < STROKE_CLEAR_M
             if rank[0] or (attempt + 1 >= IK_ATTEMPTS and not met):
                 break  # (more seeds only while an answer met the body)
         _, e, c, q_top, q_bot = best
