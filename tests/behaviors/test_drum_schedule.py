@@ -86,3 +86,14 @@ def test_passed_beats_get_interpolated_times() -> None:
     assert beats.scheduled[0].time == pytest.approx(10.0 + 0.01 * 0.01 / 0.015)
     assert beats.scheduled[1].time is None
     assert math.isclose(beats.tempo_at(0.0), 1.5)
+
+
+def test_a_hit_claims_the_beat_of_the_limb_that_struck() -> None:
+    # both sticks on the tom on one beat: the right one heard first takes the right arm's beat
+    beats = BeatSchedule.starting(SCORE, 3.0)
+    left, right = Scheduled("left_arm", "tom", 3.0, 1.5), Scheduled("right_arm", "tom", 3.0, 1.5)
+    beats.scheduled = [left, right]
+    assert beats.claim("tom", 3.02, "right_arm") is right
+    right.hit = 2.0
+    assert beats.claim("tom", 3.03, "right_arm") is left  # its own is taken: any part's
+    assert beats.claim("tom", 3.03) is left  # the limb not known: the nearest

@@ -333,7 +333,7 @@ class DrumBehavior:
         for h in p.ears.heard():
             drum, t, who = h.drum, float(h.time), h.part
             c_hit = p.clock.c - (self.t - t) * p.tempo
-            best = p.beats.claim(drum, c_hit)
+            best = p.beats.claim(drum, c_hit, who)
             part = best.part if best is not None else who
             if best is not None:
                 best.hit = t

@@ -132,15 +132,16 @@ class BeatSchedule:
                 self.ptr[p] = (len(self.segments) - 1, 0)
         return start
 
-    def claim(self, drum: str, c_hit: float) -> Scheduled | None:
+    def claim(self, drum: str, c_hit: float, part: str | None = None) -> Scheduled | None:
         """The unclaimed beat on ``drum`` nearest to clock phase ``c_hit`` (cycles), within
-        :data:`MATCH_WINDOW`; None if there is none.  The caller marks it hit."""
-        best = None
-        for s in self.scheduled:
-            if s.drum == drum and s.hit is None and abs(s.c - c_hit) < MATCH_WINDOW:
-                if best is None or abs(s.c - c_hit) < abs(best.c - c_hit):
-                    best = s
-        return best
+        :data:`MATCH_WINDOW`, of ``part`` (the limb heard striking, when known) if it has
+        one there, else of any part; None if there is none.  The caller marks it hit.  (Two
+        sticks on one drum on one beat: the first hit heard went to whichever beat was sent
+        first, and froze the other arm.)"""
+        near = [s for s in self.scheduled if s.drum == drum and s.hit is None]
+        near = [s for s in near if abs(s.c - c_hit) < MATCH_WINDOW]
+        own = [s for s in near if s.part == part]
+        return min(own or near, key=lambda s: abs(s.c - c_hit), default=None)
 
     def pass_clock(self, c_prev: float, c: float, t: float, dt: float) -> None:
         """The clock went from ``c_prev`` to ``c`` (cycles) over the ``dt`` s from ``t``:
