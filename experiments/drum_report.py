@@ -1,9 +1,9 @@
 """The drumming measurements, in one run, on held-out seeds: writes docs/results/drumming.md
 and docs/results/drumming.json.  The example scores, and the random scores 0-19 (``icub-cpg
-drum --random-score K``; drawn, not chosen) with and without the moving tom; the drumming was tuned on random scores 100 on
-(``experiments/drum_tuning.py``), but these were run once before the changes of 2026-12-17
-and score 2 was looked at for one cause (``docs/drumming.md``).  About 5 min on 2 cores
-(``make report``):
+drum --random-score K``; drawn, not chosen) with and without the moving tom.  The drumming
+was tuned on random scores 100 on (``experiments/drum_tuning.py``); these were run once
+before the changes of 2026-12-17, and score 2 was looked at for one cause
+(``docs/drumming.md``).  About 5 min on 2 cores (``make report``):
 
     .venv/bin/python experiments/drum_report.py [--duration 30] [--scheduler tcp://HOST:PORT]
 """
