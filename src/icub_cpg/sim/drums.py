@@ -123,6 +123,8 @@ class HitDetector:
         self._low_from = np.full(len(self.names), -np.inf)  # since when (s) each is below REARM
         self.force = np.zeros(len(self.names))
         """Each drum's force (N) at the last :meth:`update`, in the order of ``names``."""
+        self.quiet = True
+        """True while nothing presses any drum and every drum is armed (as at the start)."""
         self.hits: list[tuple[str, float, float]] = []
 
     @property
@@ -136,12 +138,16 @@ class HitDetector:
         if self.zone == "rim":
             f = data.sensordata[self._pad] - f  # below 0 only by round-off: "left" either way
         self.force = f
+        rearm = self.REARM * self.threshold
+        if self.quiet and f.max() <= rearm:  # nothing touches and every drum is armed: as is
+            return []
         t = float(data.time)
-        low = f <= self.REARM * self.threshold
+        low = f <= rearm
         self._low_from = np.where(low, np.minimum(self._low_from, t), np.inf)
         armed = self._armed
         armed |= t - self._low_from >= self.REARM_S - 1e-9
         onset = armed & (f > self.threshold)
+        self.quiet = bool(low.all() and armed.all())
         if not onset.any():
             return []
         armed &= ~onset

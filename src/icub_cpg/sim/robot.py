@@ -262,6 +262,8 @@ class SimRobot:
             part = self._hit_part(d, name)
             self._striking[name] = {part}
             self._hear(Hit(name, t, part))
+        if det.quiet:
+            return
         # a second limb striking a head another one holds: its force jumps by more than the
         # threshold within one step, and the limb is not one that struck it since it was left
         jump = ~det.armed & (det.force - before > det.threshold)
