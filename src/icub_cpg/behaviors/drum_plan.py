@@ -67,17 +67,15 @@ first answer is kept as before: a stroke re-planned from its old top stays near 
 poses of a score whose arms meet cannot be played."""
 STROKE_CLEAR_M = 0.01
 """A stroke is planned again (as for :data:`MEET_M`) while its arm comes nearer than this (m)
-to the rest of the body: the servos follow a stroke within a centimetre or two, and the right
-elbow of the nominal snare stroke, planned 1 mm from the chest, struck it at 170-360 N
-(random scores 103, 104, 109)."""
+to the rest of the body at its top or where its tip meets the head: a margin for the servos'
+tracking error (``docs/drumming.md``, History)."""
 CLEAR_ATTEMPTS = 10
 """IK seeds tried for a stroke while its arm meets the body (the first :data:`IK_ATTEMPTS`
 first)."""
 ABDUCT_STEPS = (0.15, 0.3)
-"""Extra shoulder abduction (rad) of the seeds tried after the first one meets the body,
-before random seeds: an elbow a little further out clears the chest with the arm's pose
-otherwise kept (random seeds found the right arm's snare stroke from a 27 cm hover with the
-shoulder rolled out by 1.1 rad and yawed by 0.6: a second-long move from the ride)."""
+"""Extra shoulder abduction (rad) of the seeds tried, in turn, after the first one's answer
+comes within :data:`STROKE_CLEAR_M` of the body, before random seeds: the elbow a little
+further out, the arm's pose otherwise kept (``docs/drumming.md``, History)."""
 PATH_SAMPLES = 4
 """Points checked along an arm's move from one beat's pose to the next (joint space)."""
 CONTACT_SAMPLES = 64

@@ -135,9 +135,7 @@ class BeatSchedule:
     def claim(self, drum: str, c_hit: float, part: str | None = None) -> Scheduled | None:
         """The unclaimed beat on ``drum`` nearest to clock phase ``c_hit`` (cycles), within
         :data:`MATCH_WINDOW`, of ``part`` (the limb heard striking, when known) if it has
-        one there, else of any part; None if there is none.  The caller marks it hit.  (Two
-        sticks on one drum on one beat: the first hit heard went to whichever beat was sent
-        first, and froze the other arm.)"""
+        one there, else of any part; None if there is none.  The caller marks it hit."""
         near = [s for s in self.scheduled if s.drum == drum and s.hit is None]
         near = [s for s in near if abs(s.c - c_hit) < MATCH_WINDOW]
         own = [s for s in near if s.part == part]

@@ -100,10 +100,8 @@ class HitDetector:
     REARM = 0.1
     """Fraction of ``threshold`` below which a drum counts as left (re-armed) ..."""
     REARM_S = 0.02
-    """... for at least this long (s): a stick resting on a head after its stroke (the Eq 1-2
-    freeze) loses and regains contact for a step or two as its press fades, which is not a
-    stroke (a crash with the left stick held on it: 2 extra hits 56 and 88 ms after the
-    real one); a stick that leaves and strikes again is away for 0.1 s or more."""
+    """... for at least this long (s): a stick held on a head, whose contact comes and goes
+    for a step or two as its press fades, has not left it (``docs/drumming.md``)."""
 
     def __init__(self, model: mujoco.MjModel, threshold: float = 1.0, zone: str = "head"):
         self.threshold = finite("threshold", threshold, 0.0)
