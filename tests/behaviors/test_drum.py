@@ -73,6 +73,21 @@ def test_hit_freezes_the_limb_and_it_resumes_in_phase(played) -> None:
     assert np.median(errs) < 0.02
 
 
+def test_a_hit_does_not_hold_a_stick_whose_next_beat_is_on_another_drum() -> None:
+    # the right stick goes snare, tom, snare, ...: each hit is heard, none freezes the arm (it
+    # leaves at once, in phase); the left one plays the tom twice, then rests: it freezes
+    robot = SimRobot(DrumStand(), seed=HOLDOUT_SEEDS[0])
+    score = parse_score("tempo: 1.5\nright_arm: [snare, tom]\nleft_arm: [tom, tom, rest, rest]\n")
+    b = DrumBehavior(score, vision=False)
+    run(SafeRobot(robot), b, 8.0)
+    fr = np.asarray(b.log.frozen)
+    assert not fr[:, b.part_idx["right_arm"]].any()
+    assert fr[:, b.part_idx["left_arm"]].any()
+    res = evaluate(b.scheduled, robot.hit_log, 8.0)
+    assert res["hit_rate"] >= 0.95 and res["extra"] == 0
+    assert b.max_step < 0.05
+
+
 def test_score_change_heard_from_next_bar_without_jump() -> None:
     robot = SimRobot(DrumStand(), seed=HOLDOUT_SEEDS[1])
     b = DrumBehavior(parse_score(SCORE), vision=False)

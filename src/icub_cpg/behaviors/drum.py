@@ -20,7 +20,8 @@ beat.  Drum positions come from the head's eyes every ``vision_period`` s
 (:mod:`~icub_cpg.behaviors.drum_vision`); a drum whose estimate moved re-plans its strokes.  A
 hit heard on a drum (the robot's :class:`~icub_cpg.robot.protocol.Hearing`) goes to the part
 scheduled on it; with ``feedback`` that limb freezes (Eqs 1-2, ``MotorPrimitives.freeze``) and
-resumes by itself in phase with the clock.
+resumes by itself in phase with the clock, unless its next beat is on another drum: then the
+stick leaves the head at once, its rhythm still locked to the clock.
 
 A score change (``set_score``, or a watched score file) takes effect at the next bar: the
 clock-phase boundary after the request; beats of that bar already sent are sent again.  All
@@ -342,7 +343,9 @@ class DrumBehavior:
                 p.timing.observe(part, best.stroke, t - sched)
             if self.log is not None:
                 self.log.heard.append((drum, t, part))
-            if self.feedback and p.reflex.fires(part, t, p.tempo):
+            stays = part in p.beats.ptr and p.beats.beat(part, *p.beats.ptr[part])[1] in (
+                drum, REST)  # fmt: skip
+            if self.feedback and stays and p.reflex.fires(part, t, p.tempo):
                 mask = np.zeros(len(self.dofs), dtype=bool)
                 mask[p.joints.part_idx[part]] = True
                 p.mp.freeze(mask)
