@@ -42,6 +42,7 @@ figures: $(STAMP)
 		i.imwrite('docs/figures/crawl_frame.png', f[len(f) // 2])"
 	$(BIN)/icub-cpg drum --score examples/scores/basic.yaml --duration 10 \
 		--plot docs/figures/drum.png --json > /dev/null
+	$(BIN)/icub-cpg gui --no-vision --port 0 --screenshot docs/figures/gui.png
 
 report: $(STAMP)
 	$(BIN)/python experiments/crawl_report.py

@@ -77,6 +77,11 @@ BAD = [
     ([*SEARCH, "--open-loop-probe"], "--open-loop-probe: compares with the drift probe"),
     (["search", "--out", "s.txt"], "--out: expected a .jsonl file name, got 's.txt'"),
     (["search", "--out", "/no/such/dir/s.jsonl"], "--out: folder '/no/such/dir' does not exist"),
+    (["gui", "--world", "flat"], "--world flat: no page yet"),
+    (["gui", "--world", "moon"], "--world: invalid choice"),
+    (["gui", "--port", "70000"], "--port: expected 0 to 65535"),
+    (["gui", "--screenshot", "a.jpg"], "--screenshot:"),
+    (["gui", "--wait", "-1"], "--wait:"),
 ]
 
 

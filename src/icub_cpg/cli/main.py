@@ -116,7 +116,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="networks in the batch benchmark, 1 to 1000000 (default 1024)")  # fmt: skip
     b.set_defaults(func=cmd_bench)
 
-    from icub_cpg.cli import crawl, drum, reach, scenario, search, sim_commands, transition
+    from icub_cpg.cli import crawl, drum, gui, reach, scenario, search, sim_commands, transition
 
     sim_commands.register(sub)
     crawl.register(sub)
@@ -125,6 +125,7 @@ def build_parser() -> argparse.ArgumentParser:
     reach.register(sub)
     scenario.register(sub)
     search.register(sub)
+    gui.register(sub)
     return p
 
 
