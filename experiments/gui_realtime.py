@@ -10,7 +10,7 @@ from __future__ import annotations
 import sys
 import time
 
-from icub_cpg.cli.gui import BROWSER, BROWSER_ARGS, VIEW_SHOWN
+from icub_cpg.gui.browser import BROWSER, BROWSER_ARGS, VIEW_SHOWN
 from icub_cpg.gui.page import DrumPage
 from icub_cpg.runs.live import LiveDrums
 

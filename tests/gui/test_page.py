@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from icub_cpg.cli.gui import BROWSER, BROWSER_ARGS, VIEW_SHOWN
+from icub_cpg.gui.browser import BROWSER, BROWSER_ARGS, VIEW_SHOWN
 
 if not Path(BROWSER).exists():
     if os.environ.get("ICUB_CPG_REQUIRE_BROWSER"):

@@ -10,33 +10,10 @@ from icub_cpg.cli.options import UsageError, add_seed, integer, number, output_p
 
 WORLDS = ("drums", "flat", "room")
 """The worlds the issue names; only ``drums`` has a page yet."""
-BROWSER = "/usr/bin/chromium"
-"""The browser ``--screenshot`` drives (Debian's Chromium; nothing is downloaded)."""
-VIEW_SHOWN = "() => [...document.querySelectorAll('canvas')].some(c => c.width > 0 && c.height > 0)"
-"""JavaScript: true once the page shows its 3D view (a canvas with a size: the page also
-holds an empty one)."""
-BROWSER_ARGS = ("--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-                "--disable-component-update", "--disable-sync", "--no-first-run")  # fmt: skip
-"""Its flags: headless, and no connection to anything but the page."""
-
-
-def screenshot(url: str, path: str, wait_s: float) -> None:
-    """Open ``url`` in :data:`BROWSER`, wait for the 3D view and ``wait_s`` s, save a PNG."""
-    from playwright.sync_api import sync_playwright
-
-    with sync_playwright() as p:
-        browser = p.chromium.launch(executable_path=BROWSER, args=list(BROWSER_ARGS))
-        try:
-            page = browser.new_page(viewport={"width": 1280, "height": 800})
-            page.goto(url)
-            page.wait_for_function(VIEW_SHOWN, timeout=20_000)
-            time.sleep(wait_s)
-            page.screenshot(path=path)
-        finally:
-            browser.close()
 
 
 def cmd_gui(args: argparse.Namespace) -> int:
+    from icub_cpg.gui.browser import screenshot
     from icub_cpg.gui.page import DrumPage, is_loopback
 
     if args.world != "drums":
