@@ -182,6 +182,12 @@ class DrumBehavior:
         planner = StrokePlanner(robot.kinematics, joints, kit).for_score(self.score)
         return score_conflicts(self.score, planner, {n: d.pos for n, d in kit.items()})
 
+    def why_not(self, score: Score) -> list[str]:
+        """Why ``score`` cannot be played from now on, with the drums where the eyes put them
+        (empty: it can; :func:`~icub_cpg.behaviors.drum_plan.score_conflicts`)."""
+        p = self._playing
+        return score_conflicts(score, p.planner.for_score(score), p.tracker.est)
+
     def start(self, robot: Robot, reading: Reading) -> None:
         """Set the generator up at ``reading``'s posture; limbs go to their first hover."""
         joints = DrumJoints.of(robot, self.dofs, reading.q)
@@ -366,8 +372,7 @@ class DrumBehavior:
         self._mtime = m
         try:
             score = load_score(self.score_file)
-            p = self._playing
-            why = score_conflicts(score, p.planner.for_score(score), p.tracker.est)
+            why = self.why_not(score)
             if why:
                 raise ScoreError(f"{self.score_file}: the robot cannot play this score: "
                                  + "; ".join(why))  # fmt: skip

@@ -16,7 +16,6 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from icub_cpg.behaviors.drum import DrumBehavior
-from icub_cpg.behaviors.drum_plan import score_conflicts
 from icub_cpg.behaviors.loop import CONTROL_DT
 from icub_cpg.behaviors.score import DEFAULT_REACH, PARTS, REST, Score, ScoreError, parse_score
 from icub_cpg.robot.protocol import Hit
@@ -116,11 +115,9 @@ class LiveDrums:
         except ScoreError as exc:
             return self._refuse(str(exc))
         with self.lock:
-            p = self.behavior._p
-            if p is not None:
-                why = score_conflicts(score, p.planner.for_score(score), p.tracker.est)
-                if why:
-                    return self._refuse("the robot cannot play this score: " + "; ".join(why))
+            why = self.behavior.why_not(score) if self._thread is not None else []
+            if why:
+                return self._refuse("the robot cannot play this score: " + "; ".join(why))
             self.error = None
             self.score = score
             self._pending = score
