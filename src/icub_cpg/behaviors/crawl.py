@@ -72,6 +72,7 @@ from icub_cpg.behaviors.incline import (
     incline_sample,
     roll_scale,
 )
+from icub_cpg.behaviors.loop import mp_primitive
 from icub_cpg.cpg import MU_OFF, TROT, MotorPrimitives, embed
 from icub_cpg.cpg.feedback import NONE, STOP, eq16_mode
 from icub_cpg.robot.icub import (
@@ -450,6 +451,15 @@ class Crawler:
     def _incline_sample(self, reading: Reading, on: list[bool]) -> float | None:
         """One sample of the incline (rad) (:func:`~icub_cpg.behaviors.incline.incline_sample`)."""
         return incline_sample(self._kin, self._sides, reading.base_quat, reading.q, on)
+
+    def primitive(self, joint: int) -> tuple[float, float, float] | None:
+        """See :class:`~icub_cpg.behaviors.loop.Probed`: the crawl DoF on ``joint`` (None for
+        a joint the crawler holds at its posture without a primitive)."""
+        hit = np.flatnonzero(self.dof_index == joint)
+        if self.mp is None or not hit.size:
+            return None
+        i = int(hit[0])
+        return mp_primitive(self.mp, i, float(SIGN[i]))
 
     def update(self, reading: Reading) -> np.ndarray:
         mp = self.mp

@@ -31,6 +31,44 @@ class Behavior(Protocol):
         ...
 
 
+class Probed(Protocol):
+    """A behaviour that says what drives a joint now (what the GUI's Fig 5 plot shows)."""
+
+    def primitive(self, joint: int) -> tuple[float, float, float] | None:
+        """``(goal, mu, omega)`` of the primitive driving robot joint ``joint`` (its index in
+        ``robot.joint_names``) now: the goal (rad, in the robot's joint convention), the
+        amplitude parameter ``mu`` (rad^2; above 0 the rhythm is on) and the frequency
+        ``omega`` (rad/s).  None: no primitive of this behaviour drives that joint."""
+        ...
+
+
+WRAPPED = ("transition", "stop", "crawler", "reach", "hold")
+"""Attributes through which a behaviour without :meth:`Probed.primitive` (a scenario phase)
+holds the behaviour it runs, in the order :func:`probe` looks."""
+
+
+def probe(behavior: object, joint: int) -> tuple[float, float, float] | None:
+    """:meth:`Probed.primitive` of ``behavior``, or of the first behaviour it wraps
+    (:data:`WRAPPED`) that has one; None if none does."""
+    f = getattr(behavior, "primitive", None)
+    if callable(f):
+        return f(joint)
+    for name in WRAPPED:
+        inner = getattr(behavior, name, None)
+        if inner is not None and not isinstance(inner, np.ndarray):
+            got = probe(inner, joint)
+            if got is not None:
+                return got
+    return None
+
+
+def mp_primitive(mp: object, dof: int, sign: float = 1.0) -> tuple[float, float, float]:
+    """``(goal, mu, omega)`` of DoF ``dof`` of a :class:`~icub_cpg.cpg.MotorPrimitives`
+    network (``sign``: joint angle = sign * the DoF's output)."""
+    get = mp.get  # type: ignore[attr-defined]
+    return (sign * float(get("goal")[dof]), float(get("mu")[dof]), float(get("omega")[dof]))
+
+
 def run(
     robot: Robot,
     behavior: Behavior,

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from icub_cpg.behaviors.loop import mp_primitive
 from icub_cpg.cpg import MotorPrimitives
 from icub_cpg.robot.icub import posture_vector
 from icub_cpg.robot.protocol import Reading, Robot
@@ -29,3 +30,7 @@ class PostureHold:
     def update(self, reading: Reading) -> np.ndarray:
         assert self.mp is not None, "start() first"
         return self.mp.step()
+
+    def primitive(self, joint: int) -> tuple[float, float, float] | None:
+        """See :class:`~icub_cpg.behaviors.loop.Probed` (every joint is a DoF)."""
+        return None if self.mp is None else mp_primitive(self.mp, joint)

@@ -42,6 +42,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from icub_cpg.behaviors.loop import mp_primitive
 from icub_cpg.cpg import MU_OFF, MotorPrimitives
 from icub_cpg.robot.icub import JOINT_NAMES, LIMBS, PARTS, posture_vector
 from icub_cpg.robot.protocol import (
@@ -501,6 +502,10 @@ class Reach:
         return self.phase == "release" and self._settled()
 
     # ------------------------------------------------------------------ update
+    def primitive(self, joint: int) -> tuple[float, float, float] | None:
+        """See :class:`~icub_cpg.behaviors.loop.Probed` (every joint is a DoF)."""
+        return None if self.mp is None else mp_primitive(self.mp, joint)
+
     def update(self, reading: Reading) -> np.ndarray:
         assert self.mp is not None, "start() first"
         if self.phase == "retract":

@@ -17,7 +17,7 @@ import numpy as np
 
 from icub_cpg.behaviors.crawl import Crawler
 from icub_cpg.behaviors.crawl_dofs import PITCH, PITCH_SLICE
-from icub_cpg.behaviors.loop import Behavior
+from icub_cpg.behaviors.loop import Behavior, probe
 from icub_cpg.robot.protocol import Reading, Robot
 
 __all__ = ["REST_RAD", "REST_RADPS", "STOP_MU", "STOP_TIMEOUT_S", "CrawlStop", "Relay", "Stage"]
@@ -76,6 +76,10 @@ class Relay:
         self._since = reading.time
         self.handovers.append((stage.name, reading.time))
 
+    def primitive(self, joint: int) -> tuple[float, float, float] | None:
+        """See :class:`~icub_cpg.behaviors.loop.Probed`: the running stage's."""
+        return probe(self.stages[self.index].behavior, joint)
+
     def update(self, reading: Reading) -> np.ndarray:
         stage = self.stages[self.index]
         if not self._finished and stage.done(reading, reading.time - self._since):
@@ -125,6 +129,10 @@ class CrawlStop:
         kappa = float(np.abs(mp.get("coupling")).sum(axis=-1).max())
         mu = self.mu_off - kappa / (2.0 * self.crawler.params.hopf_rate)
         mp.set_dofs(PITCH, mu=[mu] * len(PITCH))
+
+    def primitive(self, joint: int) -> tuple[float, float, float] | None:
+        """See :class:`~icub_cpg.behaviors.loop.Probed`: the crawler's."""
+        return self.crawler.primitive(joint)
 
     def update(self, reading: Reading) -> np.ndarray:
         out = self.crawler.update(reading)

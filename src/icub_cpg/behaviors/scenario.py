@@ -28,6 +28,7 @@ from typing import Protocol
 import numpy as np
 
 from icub_cpg.behaviors.crawl import Crawler, CrawlParams, heading
+from icub_cpg.behaviors.loop import probe
 from icub_cpg.behaviors.posture import PostureHold
 from icub_cpg.behaviors.reach import REACH_TOL, Reach, start_frame, to_start
 from icub_cpg.behaviors.relay import STOP_TIMEOUT_S, CrawlStop
@@ -239,6 +240,11 @@ class Sequencer:
     def current(self) -> str | None:
         """The name of the phase running now (None when finished)."""
         return None if self.finished else self.phases[self._i][0]
+
+    def primitive(self, joint: int) -> tuple[float, float, float] | None:
+        """See :class:`~icub_cpg.behaviors.loop.Probed`: the running (or last) phase's."""
+        i = min(self._i, len(self.phases) - 1)
+        return probe(self.phases[i][1], joint) if i >= 0 else None
 
     def update(self, reading: Reading) -> np.ndarray:
         if not self.finished:

@@ -30,6 +30,7 @@ from typing import Any
 
 import numpy as np
 
+from icub_cpg.behaviors.loop import mp_primitive
 from icub_cpg.cpg import MotorPrimitives
 from icub_cpg.data import load
 from icub_cpg.robot.icub import JOINT_NAMES, LIMBS, POSTURES, posture_vector
@@ -438,6 +439,10 @@ class PostureTransition:
         self.log.goal.append(self._goal.copy())
         self.log.target.append(out.copy())
         return out
+
+    def primitive(self, joint: int) -> tuple[float, float, float] | None:
+        """See :class:`~icub_cpg.behaviors.loop.Probed` (every joint is a DoF)."""
+        return None if self.mp is None else mp_primitive(self.mp, joint)
 
     def _check(self, reading: Reading) -> None:
         assert self.transition is not None
