@@ -113,6 +113,36 @@ def test_score_change_heard_from_next_bar_without_jump() -> None:
     assert b.max_step < 0.05  # rad per 10 ms tick, over the whole run including the change
 
 
+def test_per_dof_rhythm_off_and_goal_offset_from_the_next_bar_without_jump() -> None:
+    robot = SimRobot(DrumStand(), seed=HOLDOUT_SEEDS[1])
+    b = DrumBehavior(parse_score(SCORE), vision=False)
+    new = parse_score(SCORE + "dofs:\n  r_elbow: {rhythm: off}\n  l_elbow: {goal: -0.15}\n")
+    state = {"start": None}
+
+    def tick(reading) -> None:
+        if state["start"] is None and reading.time >= 4.1:
+            state["start"] = b.set_score(new)
+
+    run(SafeRobot(robot), b, 10.0, on_tick=tick)
+    t_bar = 2.0 + (state["start"] - 3.0) / 1.5
+    bar = 4 / 1.5
+    t, target = np.array(b.log.t), np.array(b.log.target)
+    goal, q = np.array(b.log.goal), np.array(b.log.q)
+    names = list(b.dofs)
+    pre = (t > t_bar - bar) & (t < t_bar)
+    post = (t > t_bar + bar) & (t < t_bar + 2 * bar)
+    r, left = names.index("r_elbow"), names.index("l_elbow")
+    # the right elbow's rhythm off: its target is its goal (no oscillation about it)
+    assert np.median(np.abs(target[pre, r] - goal[pre, r])) > 0.03
+    assert np.median(np.abs(target[post, r] - goal[post, r])) < 0.005
+    # the left elbow's goals 0.15 rad lower; the measured elbow follows (the hits' freezes
+    # shape the strokes, so its mean moves by less than the offset)
+    assert np.mean(goal[post, left]) - np.mean(goal[pre, left]) == pytest.approx(-0.15, abs=0.01)
+    shift = float(np.mean(q[post, left]) - np.mean(q[pre, left]))
+    assert -0.2 < shift < -0.075, shift
+    assert b.max_step < 0.05  # rad per tick: parameter changes, no jump
+
+
 # ---------------------------------------------------------------------- issue-5 gaps
 ROOT = Path(__file__).resolve().parents[2]
 ARM_BODIES = ("shoulder", "upper_arm", "elbow", "forearm", "wrist", "hand")

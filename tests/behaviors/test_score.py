@@ -117,3 +117,31 @@ def test_random_scores_are_valid_seeded_and_cover_the_kit() -> None:
     assert min(tempos) <= 1.2 and max(tempos) >= 1.8
     with pytest.raises(ValueError, match=r"^seed:"):
         random_score(-1)
+
+
+def test_per_dof_goal_offsets_and_rhythms_round_trip() -> None:
+    text = ("tempo: 1.5\nright_arm: [snare]\ndofs:\n  r_elbow: {goal: -0.2}\n"
+            "  r_shoulder_yaw: {rhythm: off}\n  neck_yaw: {goal: 0.1, rhythm: on}\n")  # fmt: skip
+    s = parse_score(text)
+    assert s.dof("r_elbow").goal == -0.2 and s.dof("r_elbow").rhythm
+    assert not s.dof("r_shoulder_yaw").rhythm and s.dof("r_shoulder_yaw").goal == 0.0
+    assert s.dof("l_knee").goal == 0.0 and s.dof("l_knee").rhythm  # not given: the default
+    again = parse_score(s.as_dict())
+    assert again == s
+    assert "neck_yaw" in s.as_dict()["dofs"] and "l_knee" not in s.as_dict()["dofs"]
+
+
+@pytest.mark.parametrize(
+    ("dofs", "match"),
+    [
+        ("  r_wrist_pitch: {goal: 0.1}", r":4: dofs.r_wrist_pitch: not a drumming DoF"),
+        ("  r_elbow: {goal: 0.6}", r"dofs.r_elbow.goal: expected an offset in rad within \+-0.5"),
+        ("  r_elbow: {goal: .nan}", r"dofs.r_elbow.goal:"),
+        ("  r_elbow: {rhythm: 3}", r"dofs.r_elbow.rhythm: expected on or off, got 3"),
+        ("  r_elbow: {gain: 1}", r"dofs.r_elbow: expected \{goal: rad, rhythm: on\|off\}"),
+        ("  - r_elbow", r"dofs: expected joint: \{goal"),
+    ],
+)
+def test_bad_per_dof_settings_refused_naming_the_field(dofs: str, match: str) -> None:
+    with pytest.raises(ScoreError, match=match):
+        parse_score(f"tempo: 1.5\nright_arm: [snare]\ndofs:\n{dofs}\n", "s.yaml")

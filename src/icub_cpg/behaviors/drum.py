@@ -104,6 +104,8 @@ class _Playing:
     next_vision: float  # time (s) of the next look
     next_watch: float  # time (s) of the next check of the score file
     last_target: np.ndarray  # the drumming DoFs' previous targets (rad)
+    offset: np.ndarray  # the score's goal offset per DoF (rad, Score.dofs)
+    off: np.ndarray  # the score switches the DoF's rhythm off (bool)
     clock: BeatClock = field(default_factory=BeatClock)
     reflex: HitReflex = field(default_factory=HitReflex)
     starts: list[PendingStart] = field(default_factory=list)
@@ -227,6 +229,8 @@ class DrumBehavior:
             next_vision=self.t0 + FIRST_LOOK,
             next_watch=self.t0 + WATCH_PERIOD,
             last_target=q0.copy(),
+            offset=np.zeros(n),
+            off=np.zeros(n, dtype=bool),
         )
         for limb in LIMBS:  # go to the hover of each limb's first drum during the lead-in
             first = p.beats.next_drum(limb, 0, 0)
@@ -255,6 +259,9 @@ class DrumBehavior:
         c_beat, what = p.beats.beat(part, si, j)
         seg = p.beats.segments[si]
         ii = p.joints.part_idx[part]
+        for k in ii:  # the score's per-DoF settings, from this beat of its segment on
+            d = seg.score.dof(p.joints.names[k])
+            p.offset[k], p.off[k] = d.goal, not d.rhythm
         if part == "head":
             k = ii[PART_DOFS["head"].index(NOD_JOINT)]
             dr.mu[k] = NOD_AMPLITUDE**2 if what == NOD else -(NOD_AMPLITUDE**2)
@@ -311,12 +318,16 @@ class DrumBehavior:
 
     def _start(self, part: str, s: Stroke, base: float) -> None:
         """Switch a rhythm on from rest at the top of its cycle: the discrete state jumps to the
-        stroke's middle while the output x stays where it is (x - y = -delta, z = 0)."""
-        ii = self._playing.joints.part_idx[part]
-        st = self._playing.mp.state
+        stroke's middle while the output x stays where it is (x - y = -delta, z = 0).  A DoF
+        whose rhythm the score switches off keeps its state: its goal is followed by the
+        discrete primitive alone."""
+        p = self._playing
+        part_ii = p.joints.part_idx[part]
+        ii = part_ii[~p.off[part_ii]]
+        st = p.mp.state
         x = st["x"][ii].copy()
         self._switch_on(part, s, base)
-        st["y"][ii] = s.goal
+        st["y"][ii] = s.goal[~p.off[part_ii]] + p.offset[ii]
         st["v"][ii] = 0.0
         st["h"][ii] = DISCRETE["p"]
         st["x"][ii] = x
@@ -329,7 +340,15 @@ class DrumBehavior:
         if clock is not None:
             kc[clock] = CLOCK_K
         dr = p.drive
-        p.mp.set(goal=dr.goal, mu=dr.mu, a=dr.a, clock_phase=dr.cphase, clock_coupling=kc)
+        goal, mu = self._sent(dr)
+        p.mp.set(goal=goal, mu=mu, a=dr.a, clock_phase=dr.cphase, clock_coupling=kc)
+
+    def _sent(self, dr: Drive) -> tuple[np.ndarray, np.ndarray]:
+        """The goal and ``mu`` sent for the drive: the score's per-DoF goal offsets added,
+        the rhythms it switches off with ``mu`` below zero (the same ``|mu|``)."""
+        p = self._playing
+        off_mu = -np.maximum(np.abs(dr.mu), MU_FLOOR)
+        return dr.goal + p.offset, np.where(p.off, off_mu, dr.mu)
 
     # ------------------------------------------------------------------ feedback
     def _hear(self) -> None:
@@ -383,6 +402,19 @@ class DrumBehavior:
             return
         self.set_score(score)
 
+    def primitive(self, joint: int) -> tuple[float, float, float] | None:
+        """See :class:`~icub_cpg.behaviors.loop.Probed`: the goal and ``mu`` the manager sent
+        for the drumming DoF on ``joint`` and the score's frequency (None before
+        :meth:`start` or for a joint that does not drum)."""
+        if self._p is None:
+            return None
+        hit = np.flatnonzero(self._p.joints.idx == joint)
+        if not hit.size:
+            return None
+        i = int(hit[0])
+        goal, mu = self._sent(self._p.drive)
+        return float(goal[i]), float(mu[i]), 2 * math.pi * self._p.tempo
+
     # ------------------------------------------------------------------ the loop
     def update(self, reading: Reading) -> np.ndarray:
         """One control tick: joint targets (rad) for every joint of the robot."""
@@ -423,8 +455,9 @@ class DrumBehavior:
             lg.t.append(t)
             lg.target.append(target[jn.idx].copy())
             lg.q.append(np.asarray(reading.q, float)[jn.idx].copy())
-            lg.mu.append(p.drive.mu.copy())
-            lg.goal.append(p.drive.goal.copy())
+            goal, mu = self._sent(p.drive)
+            lg.mu.append(mu)
+            lg.goal.append(goal)
             lg.omega.append(2 * math.pi * p.tempo)
             lg.frozen.append(p.mp.frozen.copy())
         return target

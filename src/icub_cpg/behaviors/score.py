@@ -10,6 +10,9 @@ A score (YAML)::
     right_leg: [bass, rest, bass, rest]
     left_leg:  [rest, hihat, rest, hihat]
     head:      [rest, nod, rest, nod]   # parts left out rest
+    dofs:                             # optional, per drumming DoF (robot.icub.DRUM_DOFS)
+      r_elbow: {goal: 0.1}            # goal offset (rad, within DOF_GOAL_MAX) on the planned one
+      l_shoulder_yaw: {rhythm: off}   # its rhythm off (m < 0): it holds its goal
 
 Each part is a list of 1 to 16 beats, each a drum name or ``rest`` (the head's only other
 beat is ``nod``).  The bar is as long as the longest part; every part starts again at each bar
@@ -28,13 +31,17 @@ from typing import Any
 
 import yaml
 
+from icub_cpg.robot.icub import DRUM_DOFS
+
 __all__ = [
     "DEFAULT_REACH",
+    "DOF_GOAL_MAX",
     "MAX_BEATS",
     "PARTS",
     "REST",
     "TEMPO_MAX",
     "TEMPO_MIN",
+    "DofSetting",
     "Score",
     "ScoreError",
     "load_score",
@@ -67,6 +74,29 @@ DEFAULT_REACH: dict[str, tuple[str, ...]] = {
 """What each part can play on the DrumStand kit (IK-checked: ``tests/sim/test_ik.py``)."""
 
 
+DOF_GOAL_MAX = 0.5
+"""Largest goal offset (rad) a score may give a DoF."""
+
+
+@dataclass(frozen=True)
+class DofSetting:
+    """What a score sets on one drumming DoF: ``goal`` (rad, in [-DOF_GOAL_MAX,
+    DOF_GOAL_MAX]) added to the goal the stroke planner gives it, and ``rhythm``: its
+    rhythm's amplitude on (the stroke's) or off (``mu`` < 0: the DoF holds its goal; the
+    seed's "amplitude m (on/off)").  In YAML ``rhythm: off`` (or ``false``)."""
+
+    goal: float = 0.0
+    rhythm: bool = True
+
+    def as_dict(self) -> dict[str, Any]:
+        out: dict[str, Any] = {}
+        if self.goal != 0.0:
+            out["goal"] = self.goal
+        if not self.rhythm:
+            out["rhythm"] = False
+        return out
+
+
 class ScoreError(ValueError):
     """A bad score; the message names the file, line and field."""
 
@@ -78,6 +108,12 @@ class Score:
     tempo: float
     parts: Mapping[str, tuple[str, ...]]
     phase: Mapping[str, float] = field(default_factory=dict)
+    dofs: Mapping[str, DofSetting] = field(default_factory=dict)
+    """Per-DoF settings by joint name (DoFs left out: no offset, rhythm on)."""
+
+    def dof(self, name: str) -> DofSetting:
+        """The setting of DoF ``name`` (the default if the score gives none)."""
+        return self.dofs.get(name, _DEFAULT_DOF)
 
     @property
     def bar(self) -> int:
@@ -103,6 +139,9 @@ class Score:
         if self.phase:
             out["phase"] = dict(self.phase)
         out.update({p: list(b) for p, b in self.parts.items()})
+        dofs = {k: d.as_dict() for k, d in self.dofs.items() if d.as_dict()}
+        if dofs:
+            out["dofs"] = dofs
         return out
 
 
@@ -146,10 +185,10 @@ def parse_score(
         n = node if node is not None else nodes.get(field_name.split(".")[0].split("[")[0])
         return ScoreError(f"{_where(source, n)}: {field_name}: {msg}")
 
-    unknown = [k for k in data if k not in ("tempo", "phase", *PARTS)]
+    unknown = [k for k in data if k not in ("tempo", "phase", "dofs", *PARTS)]
     if unknown:
         k = unknown[0]
-        raise err(str(k), f"unknown field (known: tempo, phase, {', '.join(PARTS)})",
+        raise err(str(k), f"unknown field (known: tempo, phase, dofs, {', '.join(PARTS)})",
                   next((kn for kn, _ in root.value if kn.value == k), None)
                   if isinstance(root, yaml.MappingNode) else None)  # fmt: skip
     if "tempo" not in data:
@@ -205,7 +244,33 @@ def parse_score(
             if k == REFERENCE_PART and x != 0.0:
                 raise err(name, "the bass-drum leg is the phase reference (0)", pitems.get(k))
             phase[k] = x
-    return Score(tempo=tempo, parts=parts, phase=phase)
+    dofs: dict[str, DofSetting] = {}
+    if "dofs" in data:
+        dd = data["dofs"]
+        dnode = nodes.get("dofs")
+        if not isinstance(dd, dict):
+            raise err("dofs", f"expected joint: {{goal: rad, rhythm: on|off}}, got {dd!r}")
+        ditems = {str(k.value): v for k, v in dnode.value} if isinstance(
+            dnode, yaml.MappingNode) else {}  # fmt: skip
+        for k, v in dd.items():
+            name, node = f"dofs.{k}", ditems.get(str(k))
+            if k not in DRUM_DOFS:
+                raise err(name, "not a drumming DoF (robot.icub.DRUM_DOFS: "
+                          f"{', '.join(DRUM_DOFS)})", node)  # fmt: skip
+            if not isinstance(v, dict) or set(v) - {"goal", "rhythm"}:
+                raise err(name, f"expected {{goal: rad, rhythm: on|off}}, got {v!r}", node)
+            g = _number(v.get("goal", 0.0))
+            if g is None or not math.isfinite(g) or abs(g) > DOF_GOAL_MAX:
+                raise err(f"{name}.goal", f"expected an offset in rad within "
+                          f"+-{DOF_GOAL_MAX}, got {v.get('goal')!r}", node)  # fmt: skip
+            on = v.get("rhythm", True)
+            if not isinstance(on, bool):
+                raise err(f"{name}.rhythm", f"expected on or off, got {on!r}", node)
+            dofs[k] = DofSetting(g, on)
+    return Score(tempo=tempo, parts=parts, phase=phase, dofs=dofs)
+
+
+_DEFAULT_DOF = DofSetting()
 
 
 def load_score(path: str | Path, reach: Mapping[str, tuple[str, ...]] | None = None) -> Score:
