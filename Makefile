@@ -43,6 +43,8 @@ figures: $(STAMP)
 	$(BIN)/icub-cpg drum --score examples/scores/basic.yaml --duration 10 \
 		--plot docs/figures/drum.png --json > /dev/null
 	$(BIN)/icub-cpg gui --no-vision --port 0 --screenshot docs/figures/gui.png
+	$(BIN)/icub-cpg gui --world flat --port 0 --screenshot docs/figures/gui-crawl.png \
+		--click start --wait 8
 
 report: $(STAMP)
 	$(BIN)/python experiments/crawl_report.py

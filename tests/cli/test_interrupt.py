@@ -44,3 +44,27 @@ def test_ctrl_c_during_a_crawl_keeps_a_playable_video(tmp_path: Path) -> None:
     assert len(lines) == 1 and lines[0].startswith("icub-cpg crawl: interrupted; kept"), lines
     frames = iio.imread(video)
     assert frames.shape[0] > 0 and frames.shape[1:] == (480, 640, 3)
+
+
+@pytest.mark.parametrize("world", ["drums", "flat"])
+def test_ctrl_c_stops_the_gui_server_cleanly(world: str) -> None:
+    env = dict(os.environ, MUJOCO_GL=os.environ.get("MUJOCO_GL", "egl"))
+    cmd = [sys.executable, "-m", "icub_cpg.cli.main", "gui", "--world", world, "--port", "0"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            env=env)  # fmt: skip
+    try:
+        assert proc.stderr is not None
+        first = proc.stderr.readline()  # the page's address, once it is served
+        assert first.startswith("icub-cpg gui: http://127.0.0.1:"), first
+        time.sleep(2.0)  # running
+        proc.send_signal(signal.SIGINT)
+        t0 = time.monotonic()
+        _, err = proc.communicate(timeout=60)
+        took = time.monotonic() - t0
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 130, err
+    assert took < 15.0, took  # the session's thread and the server stop
+    lines = [ln for ln in err.strip().splitlines() if ln.strip()]
+    assert lines == ["icub-cpg gui: interrupted"], lines

@@ -2,60 +2,41 @@
 
 The page must show the 3D view and the controls; the tempo and a score cell changed in the
 page change what the simulated robot plays (measured from its hits); a bad value is refused
-on the page and the robot goes on; two pages at once both see the session.
+on the page and the robot goes on; two pages at once both see the session; a phase, a
+DoF's rhythm and a score file set in the page are played; save downloads the score.  The
+session is paced at 3x real time to keep the tests short (every time measured is the
+simulation's): the GUI itself runs in real time.
 """
 
 from __future__ import annotations
 
-import os
 import time
 from pathlib import Path
 
 import numpy as np
 import pytest
+from gui_helpers import enter as _enter
+from gui_helpers import open_tab
 
-from icub_cpg.gui.browser import BROWSER, BROWSER_ARGS, VIEW_SHOWN
-
-if not Path(BROWSER).exists():
-    if os.environ.get("ICUB_CPG_REQUIRE_BROWSER"):
-        raise RuntimeError(f"{BROWSER} is missing (.ci/run installs Debian's chromium)")
-    pytest.skip(f"{BROWSER} is not installed (apt-get install -y chromium)",
-                allow_module_level=True)  # fmt: skip
-
-from icub_cpg.gui.page import TEMPO_LABEL, DrumPage
+from icub_cpg.behaviors.score import parse_score
+from icub_cpg.gui.page import BAR_LABEL, DOF_LABEL, DOF_RHYTHM_LABEL, TEMPO_LABEL, DrumPage
 from icub_cpg.runs.live import LiveDrums
 
 
 @pytest.fixture(scope="module")
-def session():
-    from playwright.sync_api import sync_playwright
-
-    live = LiveDrums(vision=False)
+def session(browser):
+    live = LiveDrums(vision=False, speed=3.0)  # 3x real time: the GUI runs at 1x
     page = DrumPage(live, port=0)
     live.start()
-    with sync_playwright() as p:
-        browser = p.chromium.launch(executable_path=BROWSER, args=list(BROWSER_ARGS))
-        try:
-            yield live, page, browser
-        finally:
-            browser.close()
-            page.close()
-            live.stop()
+    try:
+        yield live, page, browser
+    finally:
+        page.close()
+        live.stop()
 
 
 def _open(session, wait_s: float = 10.0):
-    _, page, browser = session
-    tab = browser.new_page(viewport={"width": 1280, "height": 800})
-    tab.goto(f"http://127.0.0.1:{page.port}")
-    tab.wait_for_function(VIEW_SHOWN, timeout=wait_s * 1000)
-    return tab
-
-
-def _enter(box, text: str) -> None:
-    """Type ``text`` into a number box and leave it (Enter, then away)."""
-    box.fill(text)
-    box.press("Enter")
-    box.blur()
+    return open_tab(session[2], session[1].port, wait_s)
 
 
 def _wait_sim(live: LiveDrums, until: float, timeout: float = 30.0) -> None:
@@ -147,3 +128,120 @@ def test_two_pages_at_once_both_see_the_session(session) -> None:
     assert all(x != y for x, y in texts)  # the hit count and time move on in both
     a.close()
     b.close()
+
+
+def _offsets(live: LiveDrums, drum: str, part: str, after: float) -> np.ndarray:
+    """Time (s) from each bass hit to the next ``drum`` hit by ``part``, after ``after``."""
+    hits = [h for h in live.state().hits if h.time > after]
+    bass = [h.time for h in hits if h.drum == "bass"]
+    other = [h.time for h in hits if h.drum == drum and h.part == part]
+    out = [min((t - b for t in other if t > b), default=np.nan) for b in bass]
+    return np.array([x for x in out if np.isfinite(x)])
+
+
+def test_a_phase_set_in_the_page_shifts_that_limbs_hits(session) -> None:
+    live = session[0]
+    tab = _open(session)
+    tempo = live.state().tempo
+    t0 = live.state().time_s
+    _wait_sim(live, t0 + 3 * 4 / tempo)
+    before = np.median(_offsets(live, "tom", "left_arm", t0))
+    _enter(tab.get_by_label("phase left_arm"), "0.25")  # was 0.5 (basic.yaml)
+    _wait_for_score(live, lambda s: s.get("phase", {}).get("left_arm") == 0.25)
+    asked = live.state().time_s
+    _wait_sim(live, asked + 4 * 4 / tempo)
+    after = np.median(_offsets(live, "tom", "left_arm", asked + 4 / tempo + 0.3))
+    assert after - before == pytest.approx(-0.25 / tempo, abs=0.05), (before, after)
+    _enter(tab.get_by_label("phase left_arm"), "0.5")
+    _wait_for_score(live, lambda s: s.get("phase", {}).get("left_arm") == 0.5)
+    tab.close()
+
+
+def _wait_for_score(live: LiveDrums, ok, timeout: float = 5.0) -> None:
+    t0 = time.time()
+    while not ok(live.state().score):
+        assert time.time() - t0 < timeout, "the change never reached the session"
+        time.sleep(0.05)
+
+
+def test_a_score_file_loaded_in_the_page_is_played_and_a_bad_one_refused(session, tmp_path) -> None:
+    live = session[0]
+    tab = _open(session)
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("tempo: 1.2\nright_arm: [snare, gong]\n")
+    tab.locator("input[type=file]").set_input_files(str(bad))
+    tab.get_by_text("refused", exact=False).wait_for(timeout=10_000)
+    assert "bad.yaml" in tab.get_by_text("refused", exact=False).inner_text()
+    assert live.state().tempo == pytest.approx(1.5)
+    good = tmp_path / "good.yaml"
+    good.write_text("tempo: 1.0\nright_leg: [bass, rest, rest, rest]\n"
+                    "right_arm: [snare, snare, snare, snare]\n")  # fmt: skip
+    tab.locator("input[type=file]").set_input_files(str(good))
+    _wait_for_score(live, lambda s: s["tempo"] == 1.0)
+    assert live.state().score["right_arm"] == ["snare"] * 4
+    asked = live.state().time_s
+    _wait_sim(live, asked + 4 / 1.5 + 4.5)
+    snares = [h.time for h in live.state().hits if h.drum == "snare" and h.time > asked + 3.0]
+    gaps = np.diff(snares)
+    assert len(gaps) >= 2 and np.all(np.abs(gaps - 1.0) < 0.08), gaps  # one a beat at 1/s
+    assert tab.get_by_label(TEMPO_LABEL).input_value() == "1"  # the page shows the file's
+    basic = Path(__file__).parents[2] / "examples" / "scores" / "basic.yaml"
+    tab.locator("input[type=file]").set_input_files(str(basic))
+    _wait_for_score(live, lambda s: s["tempo"] == 1.5)
+    tab.close()
+
+
+def test_save_in_the_page_downloads_the_score_playing(session) -> None:
+    live = session[0]
+    tab = _open(session)
+    with tab.expect_download(timeout=10_000) as got:
+        tab.get_by_role("button", name="save score", exact=True).click()
+    text = Path(got.value.path()).read_text()
+    assert parse_score(text, "download").as_dict() == live.state().score
+    tab.close()
+
+
+def test_a_dofs_rhythm_switched_off_in_the_page_stops_its_oscillation(session) -> None:
+    live = session[0]
+    tab = _open(session)
+    assert live.watch("r_elbow") is None
+    tempo = live.state().tempo
+    _wait_sim(live, live.state().time_s + 4 / tempo + 0.2)
+    tr = live.trace()
+    before = np.median(np.abs(tr["target"] - tr["goal"])[-round(100 * 4 / tempo) :])
+    tab.get_by_label(DOF_LABEL).click()
+    tab.get_by_role("option", name="r_elbow", exact=True).click()
+    tab.get_by_label(DOF_RHYTHM_LABEL).uncheck()
+    t0 = time.time()
+    while live.dof("r_elbow")[1]:
+        assert time.time() - t0 < 5.0, "the change never reached the session"
+        time.sleep(0.05)
+    asked = live.state().time_s
+    _wait_sim(live, asked + 2 * 4 / tempo + 0.2)  # the next bar, then a whole bar of it
+    tr = live.trace()
+    after = np.median(np.abs(tr["target"] - tr["goal"])[-round(100 * 4 / tempo) :])
+    assert before > 0.03 and after < 0.005, (before, after)
+    tab.get_by_label(DOF_RHYTHM_LABEL).check()
+    t0 = time.time()
+    while not live.dof("r_elbow")[1]:
+        assert time.time() - t0 < 5.0, "the change never reached the session"
+        time.sleep(0.05)
+    tab.close()
+
+
+def test_a_longer_bar_set_in_the_page_is_played(session) -> None:
+    live = session[0]
+    tab = _open(session)
+    tempo = live.state().tempo
+    _enter(tab.get_by_label(BAR_LABEL), "6")
+    tab.get_by_label("right_arm 6").wait_for(timeout=10_000)  # the grid has grown
+    _wait_for_score(live, lambda s: len(s["right_leg"]) == 6)
+    asked = live.state().time_s
+    _wait_sim(live, asked + 4 / tempo + 2 * 6 / tempo + 0.3)
+    # bass on beats 1 and 3 of 6: 2 then 4 beats apart
+    gaps = _gaps(live, "bass", asked + 4 / tempo + 0.2)
+    assert np.any(np.abs(gaps - 4 / tempo) < 0.06) and np.any(np.abs(gaps - 2 / tempo) < 0.06)
+    assert np.all((np.abs(gaps - 4 / tempo) < 0.06) | (np.abs(gaps - 2 / tempo) < 0.06)), gaps
+    _enter(tab.get_by_label(BAR_LABEL), "4")
+    _wait_for_score(live, lambda s: len(s["right_leg"]) == 4)
+    tab.close()
