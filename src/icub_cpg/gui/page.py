@@ -47,9 +47,10 @@ LAST_HITS = 6
 DRUM_CAMERA = ((1.6, 1.1, 1.3), (0.3, 0.0, 0.55))
 """Where a new drumming page's camera starts and what it looks at (m, world: the robot faces
 +x, its hips 0.6 m up): in front of the drummer and to its left."""
-CRAWL_CAMERA = ((-0.3, 2.2, 1.1), (-0.3, 0.0, 0.3))
-"""Where a new crawling page's camera starts and what it looks at (m, world): on the robot's
-left, so that it crawls (+x) towards the left of the page, away from the controls."""
+CRAWL_CAMERA = ((-0.4, -2.2, 1.1), (-0.4, 0.0, 0.3))
+"""Where a new crawling page's camera is and what it looks at (m, from the robot's root on
+the floor, world axes): on the robot's right, so that it crawls (+x) towards the left of the
+page, away from the controls."""
 FOLLOW_STEP_M = 0.05
 """A following camera moves each time the robot's root has moved this far (m)."""
 TEMPO_LABEL = "tempo (beats/s)"
@@ -357,6 +358,7 @@ class CrawlPage(Page):
     def __init__(self, live: LiveCrawl, host: str = "127.0.0.1", port: int = 8080) -> None:
         self.live = live
         super().__init__(live, host, port, CRAWL_CAMERA)
+        self.server.on_client_connect(self._place_camera)
 
     def _controls(self) -> None:
         live, gui = self.live, self.server.gui
@@ -411,6 +413,13 @@ class CrawlPage(Page):
 
     _anchor: np.ndarray | None = None
 
+    def _place_camera(self, client: Any) -> None:
+        """A new page's camera: :data:`CRAWL_CAMERA` from where the robot is now."""
+        x, y = self.live.status().base_xy
+        at = np.array([x, y, 0.0])
+        client.camera.position = at + np.array(CRAWL_CAMERA[0])  # (moves the look-at too)
+        client.camera.look_at = at + np.array(CRAWL_CAMERA[1])
+
     def _follow(self) -> None:
         """Move each page's camera with the robot, keeping the view the user chose: once the
         root has moved :data:`FOLLOW_STEP_M` from where the cameras last moved."""
@@ -424,7 +433,5 @@ class CrawlPage(Page):
         self._anchor = xy
         shift = np.array([d[0], d[1], 0.0])
         for client in self.server.get_clients().values():
-            cam = client.camera
-            with client.atomic():
-                cam.look_at = np.asarray(cam.look_at) + shift
-                cam.position = np.asarray(cam.position) + shift
+            cam = client.camera  # (viser moves the look-at point with the position)
+            cam.position = np.asarray(cam.position) + shift
