@@ -26,3 +26,15 @@ def browser():
             yield b
         finally:
             b.close()
+
+
+@pytest.fixture(autouse=True)
+def _close_tabs():
+    """Close the tabs a test opened, whatever its outcome."""
+    from gui_helpers import OPENED
+
+    yield
+    while OPENED:
+        tab = OPENED.pop()
+        if not tab.is_closed():
+            tab.close()

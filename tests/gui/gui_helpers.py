@@ -11,18 +11,32 @@ VIEWPORT = {"width": 960, "height": 720}
 """The tabs' size (smaller than a screen: Chromium renders the 3D view in software here)."""
 
 
-def open_tab(browser, port: int, wait_s: float = 10.0):
-    """A new tab on the page at ``port``, once its 3D view shows."""
+OPENED: list = []
+"""Tabs opened by the test running now: conftest closes them when it ends, passed or not (a
+tab left open keeps rendering, in software, and slows every later test)."""
+
+
+def open_tab(browser, port: int, wait_s: float = 30.0, keep: bool = False):
+    """A new tab on the page at ``port``, once its 3D view shows (within ``wait_s``);
+    ``keep``: the caller closes it (a fixture's tab shared by several tests)."""
     tab = browser.new_page(viewport=VIEWPORT, accept_downloads=True)
+    if not keep:
+        OPENED.append(tab)
     tab.goto(f"http://127.0.0.1:{port}")
     tab.wait_for_function(VIEW_SHOWN, timeout=wait_s * 1000)
     return tab
 
 
+def click(locator) -> None:
+    """Click, without waiting for a navigation (the pages never navigate: with the 3D view
+    rendered in software, Playwright's wait for one can outlast its timeout)."""
+    locator.click(no_wait_after=True)
+
+
 def enter(box, text: str) -> None:
     """Type ``text`` into a number box and leave it (Enter, then away)."""
     box.fill(text)
-    box.press("Enter")
+    box.press("Enter", no_wait_after=True)
     box.blur()
 
 

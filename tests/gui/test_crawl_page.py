@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 import pytest
-from gui_helpers import enter, open_tab, text_box, wait_for
+from gui_helpers import click, enter, open_tab, text_box, wait_for
 
 from icub_cpg.gui.page import PLOT_JOINT_LABEL, REACH_TARGET_LABEL, CrawlPage
 from icub_cpg.runs.layout import random_layout
@@ -26,7 +26,7 @@ def flat(browser):
     live = LiveCrawl(speed=4.0)
     page = CrawlPage(live, port=0)
     live.start()
-    tab = open_tab(browser, page.port)
+    tab = open_tab(browser, page.port, keep=True)
     try:
         yield live, page, tab
     finally:
@@ -41,7 +41,7 @@ def _sim_wait(live: LiveCrawl, seconds: float) -> None:
 
 
 def _click(tab, label: str) -> None:
-    tab.get_by_role("button", name=label, exact=True).click()
+    click(tab.get_by_role("button", name=label, exact=True))
 
 
 def _crawling(live: LiveCrawl, tab) -> None:
@@ -84,7 +84,7 @@ def test_a_bad_stance_is_refused_on_the_page_and_the_crawl_goes_on(flat) -> None
     _crawling(live, tab)
     stance = live.status().stance_s
     enter(tab.get_by_label("stance (s)"), "9")
-    tab.get_by_text("refused", exact=False).wait_for(timeout=10_000)
+    tab.get_by_text("refused", exact=False).wait_for(timeout=30_000)
     assert "stance_s" in tab.get_by_text("refused", exact=False).inner_text()
     x0 = np.array(live.status().base_xy)
     _sim_wait(live, 4.0)
@@ -97,8 +97,8 @@ def test_a_bad_stance_is_refused_on_the_page_and_the_crawl_goes_on(flat) -> None
 def test_the_plotted_joint_is_chosen_in_the_page_and_plotted_live(flat) -> None:
     live, page, tab = flat
     _crawling(live, tab)
-    tab.get_by_label(PLOT_JOINT_LABEL).click()
-    tab.get_by_role("option", name="l_hip_pitch", exact=True).click()
+    click(tab.get_by_label(PLOT_JOINT_LABEL))
+    click(tab.get_by_role("option", name="l_hip_pitch", exact=True))
     wait_for(lambda: live.watched == "l_hip_pitch", 5.0, "the joint never reached the session")
     _sim_wait(live, 3.0)
     t, target, q, goal = page.angles.data
@@ -129,12 +129,12 @@ def test_a_reach_from_the_page_puts_the_palm_on_the_target_and_stop_takes_it_bac
 
     def type_target(text: str) -> None:
         box.fill(text)
-        box.press("Enter")
+        box.press("Enter", no_wait_after=True)
         wait_for(lambda: page.target.value == text, 10.0, "the text never reached the server")
 
     type_target("0.25,0.1")
     _click(tab, "reach")
-    tab.get_by_text("refused", exact=False).wait_for(timeout=10_000)
+    tab.get_by_text("refused", exact=False).wait_for(timeout=30_000)
     assert "3 finite coordinates" in tab.get_by_text("refused", exact=False).inner_text()
     assert live.status().mode == "sitting"
     type_target("0.25,0.1,0.35")
@@ -165,7 +165,6 @@ def test_go_to_the_toy_from_the_page_runs_the_scenario(browser) -> None:
         fate = {r.name: r.status for r in live.scenario.records}
         assert all(s == "done" for s in fate.values()), fate  # rise, look, crawl, stop, reach, sit
         assert st.base_xy[0] > 1.0  # it went (the toy is 1.5-3 m ahead)
-        tab.close()
     finally:
         page.close()
         live.stop()

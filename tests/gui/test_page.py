@@ -15,8 +15,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from gui_helpers import click, open_tab
 from gui_helpers import enter as _enter
-from gui_helpers import open_tab
 
 from icub_cpg.behaviors.score import parse_score
 from icub_cpg.gui.page import BAR_LABEL, DOF_LABEL, DOF_RHYTHM_LABEL, TEMPO_LABEL, DrumPage
@@ -35,7 +35,7 @@ def session(browser):
         live.stop()
 
 
-def _open(session, wait_s: float = 10.0):
+def _open(session, wait_s: float = 30.0):
     return open_tab(session[2], session[1].port, wait_s)
 
 
@@ -71,7 +71,7 @@ def test_a_bad_tempo_is_refused_on_the_page_and_the_robot_plays_on(session) -> N
     while live.state().error is None:
         assert time.time() - t0 < 10.0, "the bad tempo never reached the session"
         time.sleep(0.05)
-    tab.get_by_text("refused", exact=False).wait_for(timeout=10_000)
+    tab.get_by_text("refused", exact=False).wait_for(timeout=30_000)
     assert "tempo" in tab.get_by_text("refused", exact=False).inner_text()
     _wait_sim(live, before.time_s + 3.0)
     after = live.state()
@@ -105,8 +105,8 @@ def test_a_score_cell_set_in_the_page_changes_the_drum_hit(session) -> None:
     live = session[0]
     tab = _open(session)
     cell = tab.get_by_label("right_arm 2")  # a rest in the first score
-    cell.click()
-    tab.get_by_role("option", name="tom", exact=True).click()
+    click(cell)
+    click(tab.get_by_role("option", name="tom", exact=True))
     t0 = time.time()
     while live.state().score["right_arm"][1] != "tom":
         assert time.time() - t0 < 5.0, "the cell never reached the session"
@@ -118,7 +118,7 @@ def test_a_score_cell_set_in_the_page_changes_the_drum_hit(session) -> None:
     tab.close()
 
 
-def test_two_pages_at_once_both_see_the_session(session) -> None:
+def test_two_pages_at_once_both_see_the_session_and_one_may_close(session) -> None:
     a, b = _open(session), _open(session)
     texts = []
     for tab in (a, b):
@@ -126,7 +126,10 @@ def test_two_pages_at_once_both_see_the_session(session) -> None:
         time.sleep(1.0)
         texts.append((first, tab.get_by_text("hits:", exact=False).inner_text()))
     assert all(x != y for x, y in texts)  # the hit count and time move on in both
-    a.close()
+    a.close()  # closing a page leaves the server and the other page going
+    first = b.get_by_text("hits:", exact=False).inner_text()
+    time.sleep(1.0)
+    assert b.get_by_text("hits:", exact=False).inner_text() != first
     b.close()
 
 
@@ -170,7 +173,7 @@ def test_a_score_file_loaded_in_the_page_is_played_and_a_bad_one_refused(session
     bad = tmp_path / "bad.yaml"
     bad.write_text("tempo: 1.2\nright_arm: [snare, gong]\n")
     tab.locator("input[type=file]").set_input_files(str(bad))
-    tab.get_by_text("refused", exact=False).wait_for(timeout=10_000)
+    tab.get_by_text("refused", exact=False).wait_for(timeout=30_000)
     assert "bad.yaml" in tab.get_by_text("refused", exact=False).inner_text()
     assert live.state().tempo == pytest.approx(1.5)
     good = tmp_path / "good.yaml"
@@ -194,8 +197,8 @@ def test_a_score_file_loaded_in_the_page_is_played_and_a_bad_one_refused(session
 def test_save_in_the_page_downloads_the_score_playing(session) -> None:
     live = session[0]
     tab = _open(session)
-    with tab.expect_download(timeout=10_000) as got:
-        tab.get_by_role("button", name="save score", exact=True).click()
+    with tab.expect_download(timeout=30_000) as got:
+        click(tab.get_by_role("button", name="save score", exact=True))
     text = Path(got.value.path()).read_text()
     assert parse_score(text, "download").as_dict() == live.state().score
     tab.close()
@@ -209,9 +212,9 @@ def test_a_dofs_rhythm_switched_off_in_the_page_stops_its_oscillation(session) -
     _wait_sim(live, live.state().time_s + 4 / tempo + 0.2)
     tr = live.trace()
     before = np.median(np.abs(tr["target"] - tr["goal"])[-round(100 * 4 / tempo) :])
-    tab.get_by_label(DOF_LABEL).click()
-    tab.get_by_role("option", name="r_elbow", exact=True).click()
-    tab.get_by_label(DOF_RHYTHM_LABEL).uncheck()
+    click(tab.get_by_label(DOF_LABEL))
+    click(tab.get_by_role("option", name="r_elbow", exact=True))
+    tab.get_by_label(DOF_RHYTHM_LABEL).uncheck(no_wait_after=True)
     t0 = time.time()
     while live.dof("r_elbow")[1]:
         assert time.time() - t0 < 5.0, "the change never reached the session"
@@ -221,7 +224,7 @@ def test_a_dofs_rhythm_switched_off_in_the_page_stops_its_oscillation(session) -
     tr = live.trace()
     after = np.median(np.abs(tr["target"] - tr["goal"])[-round(100 * 4 / tempo) :])
     assert before > 0.03 and after < 0.005, (before, after)
-    tab.get_by_label(DOF_RHYTHM_LABEL).check()
+    tab.get_by_label(DOF_RHYTHM_LABEL).check(no_wait_after=True)
     t0 = time.time()
     while not live.dof("r_elbow")[1]:
         assert time.time() - t0 < 5.0, "the change never reached the session"
@@ -234,7 +237,7 @@ def test_a_longer_bar_set_in_the_page_is_played(session) -> None:
     tab = _open(session)
     tempo = live.state().tempo
     _enter(tab.get_by_label(BAR_LABEL), "6")
-    tab.get_by_label("right_arm 6").wait_for(timeout=10_000)  # the grid has grown
+    tab.get_by_label("right_arm 6").wait_for(timeout=30_000)  # the grid has grown
     _wait_for_score(live, lambda s: len(s["right_leg"]) == 6)
     asked = live.state().time_s
     _wait_sim(live, asked + 4 / tempo + 2 * 6 / tempo + 0.3)

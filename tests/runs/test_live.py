@@ -3,6 +3,8 @@ controls call (the pages' own tests drive them from Chromium, tests/gui)."""
 
 from __future__ import annotations
 
+import time
+
 import pytest
 import yaml
 
@@ -67,5 +69,25 @@ def test_crawl_commands_the_mode_cannot_take_are_refused_with_the_reason() -> No
         assert "input: expected one of stance_s, turn" in live.set_input("swing", 0.5)
         assert live.set_input("turn", 0.5) is None and live.params.turn == 0.5
         assert live.error is None
+    finally:
+        live.stop()
+
+
+def test_a_long_crawling_session_keeps_a_bounded_log() -> None:
+    from icub_cpg.runs import live_crawl
+
+    live = LiveCrawl(speed=10.0)
+    live.start()
+    try:
+        assert live.start_crawl() is None
+        keep = round(live_crawl.LOG_KEEP_S / 0.01)
+        t0 = live.status().time_s
+        deadline = time.time() + 120
+        while live.status().time_s < t0 + live_crawl.LOG_KEEP_S + 15 and time.time() < deadline:
+            time.sleep(0.1)
+        assert live.status().time_s > t0 + live_crawl.LOG_KEEP_S + 10
+        assert live._crawler is not None
+        n = len(live._crawler.log["t"])
+        assert keep <= n <= keep + live_crawl.TRIM_EVERY  # trimmed, not growing without end
     finally:
         live.stop()

@@ -36,6 +36,7 @@ from typing import Any
 import numpy as np
 
 from icub_cpg.behaviors.crawl import Crawler, CrawlParams
+from icub_cpg.behaviors.loop import CONTROL_DT
 from icub_cpg.behaviors.posture import PostureHold
 from icub_cpg.behaviors.reach import Reach, to_world
 from icub_cpg.behaviors.relay import STOP_TIMEOUT_S, CrawlStop
@@ -55,6 +56,11 @@ __all__ = ["MODES", "CrawlStatus", "LiveCrawl"]
 MODES = ("sitting", "rising", "all_fours", "crawling", "stopping", "sitting_down",
          "to_the_toy", "reaching", "fallen")  # fmt: skip
 """What a crawling session can be doing (see the module docstring)."""
+LOG_KEEP_S = 60.0
+"""Seconds of the running behaviour's own per-tick log (the crawler's oscillators, a reach's
+goals) a session keeps: a GUI may run for hours, and those logs grow ~1 kB per tick."""
+TRIM_EVERY = 1000
+"""Ticks between two trims of those logs."""
 SPEED_FIELDS = {"stance_s": "stance (s)", "turn": "turn"}
 """The crawl inputs the page changes, by ``CrawlParams`` field, with their labels."""
 
@@ -119,6 +125,7 @@ class LiveCrawl(LiveSession):
         self._last: np.ndarray | None = None
         self._since = 0.0
         self._fall = self._fall_checkers()
+        self._ticks = 0
         self.reaching: Reach | None = None
         """The last reach (its ``hand``, ``phase``, ``target``)."""
         self._reach_args: tuple[np.ndarray, str] = (np.zeros(3), "auto")
@@ -367,7 +374,19 @@ class LiveCrawl(LiveSession):
                 self._finished(reading)
         out = np.asarray(self._behavior_now.update(reading), float)
         self._last = out.copy()
+        self._ticks += 1
+        if self._ticks % TRIM_EVERY == 0:
+            self._trim_logs()
         return out
+
+    def _trim_logs(self) -> None:
+        """Keep the last :data:`LOG_KEEP_S` s of the crawler's and the reach's logs."""
+        keep = round(LOG_KEEP_S / CONTROL_DT)
+        if self._crawler is not None:
+            for column in self._crawler.log.values():
+                del column[:-keep]
+        if self.reaching is not None:
+            del self.reaching.log[:-keep]
 
     def status(self) -> CrawlStatus:
         """A snapshot of the session now."""
