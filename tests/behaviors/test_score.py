@@ -139,7 +139,7 @@ def test_per_dof_goal_offsets_and_rhythms_round_trip() -> None:
         ("  r_elbow: {goal: .nan}", r"dofs.r_elbow.goal:"),
         ("  r_elbow: {rhythm: 3}", r"dofs.r_elbow.rhythm: expected on or off, got 3"),
         ("  r_elbow: {gain: 1}", r"dofs.r_elbow: expected \{goal: rad, rhythm: on\|off\}"),
-        ("  - r_elbow", r"dofs: expected joint: \{goal"),
+        ("  - r_elbow", r"dofs: expected a mapping joint: \{goal"),
     ],
 )
 def test_bad_per_dof_settings_refused_naming_the_field(dofs: str, match: str) -> None:

@@ -226,14 +226,19 @@ def parse_score(
     if not parts:
         raise err("parts", f"no part given (expected some of {', '.join(PARTS)})", root)
 
+    def mapping(field_name: str, what: str) -> tuple[dict, dict[str, yaml.Node]]:
+        """A mapping field (empty if absent) and the YAML nodes of its values by key."""
+        value = data.get(field_name, {})
+        if not isinstance(value, dict):
+            raise err(field_name, f"expected a mapping {what}, got {value!r}")
+        node = nodes.get(field_name)
+        items = {str(k.value): v for k, v in node.value} if isinstance(
+            node, yaml.MappingNode) else {}  # fmt: skip
+        return value, items
+
     phase: dict[str, float] = {}
     if "phase" in data:
-        ph = data["phase"]
-        pnode = nodes.get("phase")
-        if not isinstance(ph, dict):
-            raise err("phase", f"expected a mapping part: cycles, got {ph!r}")
-        pitems = {str(k.value): v for k, v in pnode.value} if isinstance(
-            pnode, yaml.MappingNode) else {}  # fmt: skip
+        ph, pitems = mapping("phase", "part: cycles")
         for k, v in ph.items():
             name = f"phase.{k}"
             if k not in PARTS:
@@ -246,12 +251,7 @@ def parse_score(
             phase[k] = x
     dofs: dict[str, DofSetting] = {}
     if "dofs" in data:
-        dd = data["dofs"]
-        dnode = nodes.get("dofs")
-        if not isinstance(dd, dict):
-            raise err("dofs", f"expected joint: {{goal: rad, rhythm: on|off}}, got {dd!r}")
-        ditems = {str(k.value): v for k, v in dnode.value} if isinstance(
-            dnode, yaml.MappingNode) else {}  # fmt: skip
+        dd, ditems = mapping("dofs", "joint: {goal: rad, rhythm: on|off}")
         for k, v in dd.items():
             name, node = f"dofs.{k}", ditems.get(str(k))
             if k not in DRUM_DOFS:

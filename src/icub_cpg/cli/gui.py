@@ -6,7 +6,14 @@ import argparse
 import sys
 import time
 
-from icub_cpg.cli.options import UsageError, add_seed, integer, number, output_path
+from icub_cpg.cli.options import (
+    UsageError,
+    add_seed,
+    integer,
+    number,
+    output_path,
+    room_layout,
+)
 
 WORLDS = ("drums", "flat", "room")
 """The worlds a page is served for: the drum stand, a flat floor, a room with a toy."""
@@ -28,17 +35,7 @@ def _session(args: argparse.Namespace):
         raise UsageError("--no-vision: only with --world drums")
     layout = None
     if args.world == "room":
-        from icub_cpg.runs.layout import load_layout, random_layout
-
-        if args.layout is not None and args.random_layout is not None:
-            raise UsageError("--layout / --random-layout: give one of them")
-        if args.layout is not None:
-            try:
-                layout = load_layout(args.layout)
-            except ValueError as exc:
-                raise UsageError(f"--layout {args.layout}: {exc}") from None
-        else:
-            layout = random_layout(0 if args.random_layout is None else args.random_layout)
+        layout = room_layout(args.layout, args.random_layout, default_seed=0)
     elif args.layout is not None or args.random_layout is not None:
         raise UsageError("--layout / --random-layout: only with --world room")
     from icub_cpg.runs.live_crawl import LiveCrawl

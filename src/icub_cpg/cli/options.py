@@ -127,3 +127,20 @@ def scheduler_address(text: str) -> str:
     if m is None or not 0 < int(m.group(3)) < 65536:
         raise argparse.ArgumentTypeError(f"expected tcp://HOST:PORT, got {text!r}")
     return text.strip()
+
+
+def room_layout(path: str | None, seed: int | None, default_seed: int | None = None):
+    """The room of ``--layout path`` or ``--random-layout seed`` (one of them; neither: room
+    ``default_seed``, or a UsageError if it is None).  A bad file is a UsageError naming it."""
+    from icub_cpg.runs.layout import load_layout, random_layout
+
+    if path is not None and seed is not None:
+        raise UsageError("--layout / --random-layout: give one of them, not both")
+    if path is not None:
+        try:
+            return load_layout(path)
+        except ValueError as exc:
+            raise UsageError(f"--layout {path}: {exc}") from None
+    if seed is None and default_seed is None:
+        raise UsageError("--layout / --random-layout: give exactly one of them")
+    return random_layout(default_seed if seed is None else seed)

@@ -8,31 +8,21 @@ from typing import Any
 
 from icub_cpg.cli.options import (
     DEFAULT_MODEL,
-    UsageError,
     add_seed,
     integer,
     model,
     model_help,
     name,
     output_path,
+    room_layout,
 )
 
 
 def cmd_scenario(args: argparse.Namespace) -> dict[str, Any]:
     """Run ``icub-cpg scenario``: its JSON result."""
-    from icub_cpg.runs.layout import load_layout, random_layout
-
-    if (args.layout is None) == (args.random_layout is None):
-        raise UsageError("--layout / --random-layout: give exactly one of them")
+    layout = room_layout(args.layout, args.random_layout)
     video = output_path("--video", args.video, (".mp4",))
     plot = output_path("--plot", args.plot, (".png", ".pdf", ".svg"))
-    if args.layout is not None:
-        try:
-            layout = load_layout(args.layout)
-        except ValueError as exc:
-            raise UsageError(f"--layout {args.layout}: {exc}") from None
-    else:
-        layout = random_layout(args.random_layout)
     from icub_cpg.runs.scenario import run_scenario
 
     run = run_scenario(layout, model=args.model, seed=args.seed, randomize=args.randomize,
