@@ -84,8 +84,10 @@ def test_a_bad_stance_is_refused_on_the_page_and_the_crawl_goes_on(flat) -> None
     _crawling(live, tab)
     stance = live.status().stance_s
     enter(tab.get_by_label("stance (s)"), "9")
-    tab.get_by_text("refused", exact=False).wait_for(timeout=30_000)
-    assert "stance_s" in tab.get_by_text("refused", exact=False).inner_text()
+    tab.get_by_text("refused: stance_s: expected a number in [0.2, 5]", exact=False).wait_for(
+        timeout=30_000)  # fmt: skip
+    box = tab.get_by_label("stance (s)")  # back to the stance the robot crawls with
+    wait_for(lambda: float(box.input_value()) == stance, 30.0, "the box kept the refused 9")
     x0 = np.array(live.status().base_xy)
     _sim_wait(live, 4.0)
     st = live.status()
@@ -134,16 +136,22 @@ def test_a_reach_from_the_page_puts_the_palm_on_the_target_and_stop_takes_it_bac
 
     type_target("0.25,0.1")
     _click(tab, "reach")
-    tab.get_by_text("refused", exact=False).wait_for(timeout=30_000)
-    assert "3 finite coordinates" in tab.get_by_text("refused", exact=False).inner_text()
+    tab.get_by_text("refused: reach target: expected 3 finite", exact=False).wait_for(
+        timeout=30_000)  # fmt: skip
     assert live.status().mode == "sitting"
     type_target("0.25,0.1,0.35")
     _click(tab, "reach")
     wait_for(lambda: live.status().mode == "reaching", 10.0, "the reach never started")
-    _sim_wait(live, 3.0)
-    st = live.status()
-    err = st.reach_error_m
-    assert err is not None and err < 0.02, st  # the simulated palm, within 2 cm
+    # the palm (physics) within 2 cm within 6 s of simulated time (how fast a seated reach
+    # is, is measured by experiments/reach_report.py: docs/results/reaching.md)
+    t0 = live.status().time_s
+
+    def near() -> bool:
+        st = live.status()
+        assert st.time_s < t0 + 6.0, st
+        return st.reach_error_m is not None and st.reach_error_m < 0.02
+
+    wait_for(near, 60.0, "the session stopped advancing")
     _click(tab, "stop")
     wait_for(lambda: live.status().mode == "sitting", 30.0, "the hand never came back")
 

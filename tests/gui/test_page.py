@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from gui_helpers import click, open_tab
+from gui_helpers import click, open_tab, wait_for
 from gui_helpers import enter as _enter
 
 from icub_cpg.behaviors.score import parse_score
@@ -71,8 +71,8 @@ def test_a_bad_tempo_is_refused_on_the_page_and_the_robot_plays_on(session) -> N
     while live.state().error is None:
         assert time.time() - t0 < 10.0, "the bad tempo never reached the session"
         time.sleep(0.05)
-    tab.get_by_text("refused", exact=False).wait_for(timeout=30_000)
-    assert "tempo" in tab.get_by_text("refused", exact=False).inner_text()
+    tab.get_by_text("refused: the page: tempo: must be in", exact=False).wait_for(timeout=30_000)
+    wait_for(lambda: box.input_value() == "1.5", 30.0, "the box never showed the tempo played")
     _wait_sim(live, before.time_s + 3.0)
     after = live.state()
     assert after.tempo == before.tempo
@@ -173,8 +173,7 @@ def test_a_score_file_loaded_in_the_page_is_played_and_a_bad_one_refused(session
     bad = tmp_path / "bad.yaml"
     bad.write_text("tempo: 1.2\nright_arm: [snare, gong]\n")
     tab.locator("input[type=file]").set_input_files(str(bad))
-    tab.get_by_text("refused", exact=False).wait_for(timeout=30_000)
-    assert "bad.yaml" in tab.get_by_text("refused", exact=False).inner_text()
+    tab.get_by_text("refused: bad.yaml", exact=False).wait_for(timeout=30_000)
     assert live.state().tempo == pytest.approx(1.5)
     good = tmp_path / "good.yaml"
     good.write_text("tempo: 1.0\nright_leg: [bass, rest, rest, rest]\n"

@@ -179,7 +179,14 @@ class Page:
 
     def _show(self, why: str | None) -> None:
         self.refused = why
+        if why:  # the controls go back to what the robot does; the status says why
+            self._sync()
         self._texts()
+
+    def _sync(self) -> None:
+        """Set the controls to the session's values (a refused change is not shown as if
+        taken)."""
+        self.joint.value = self.session.watched
 
     refused: str | None = None
     """The last change this page sent that was refused (None: the last one was taken)."""
@@ -316,7 +323,9 @@ class DrumPage(Page):
         self._show(why)
 
     def _sync(self) -> None:
-        """Show the score now playing in the controls (after a file was loaded)."""
+        """Show the score now playing in the controls (after a file was loaded, or a change
+        was refused)."""
+        super()._sync()
         score = self.live.state().score
         self.tempo.value = float(score["tempo"])
         for part, box in self.phases.items():
@@ -387,6 +396,11 @@ class CrawlPage(Page):
             b.on_click(_page(lambda: self._show(live.reach(self.target.value, self.hand.value))))
             self.buttons["reach"] = b
         self.follow = gui.add_checkbox("follow the robot", initial_value=True)
+
+    def _sync(self) -> None:
+        super()._sync()
+        for name, box in self.inputs.items():
+            box.value = float(getattr(self.live.params, name))
 
     def _extra_plot(self) -> None:
         self.touch = self._plot("pad force (N)", LIMBS,
