@@ -178,7 +178,6 @@ class Page:
         return int(self.server.get_port())
 
     def _show(self, why: str | None) -> None:
-        self.refused = why
         if why:  # the controls go back to what the robot does; the status says why
             self._sync()
         self._texts()
@@ -188,8 +187,6 @@ class Page:
         taken)."""
         self.joint.value = self.session.watched
 
-    refused: str | None = None
-    """The last change this page sent that was refused (None: the last one was taken)."""
     view_updates = 0
     """3D view updates sent so far (the poses of every body, to every tab)."""
 
