@@ -130,3 +130,40 @@ def test_a_crawl_that_has_not_seen_the_toy_turns_towards_the_obstacle_it_passed(
     assert crawl._hidden_side(np.zeros(2), math.pi) == 1  # facing back, it is on the left
     nav.peaks = lambda: []  # type: ignore[method-assign]
     assert crawl._hidden_side(np.zeros(2), 0.0) == 1
+
+
+def test_the_point_on_the_way_to_the_toy_is_passed_near_it_or_beyond_it() -> None:
+    from icub_cpg.behaviors.scenario import REACH_VIA_TOL_M, way_point_passed
+
+    way, touch = np.array([0.20, 0.0, 0.18]), np.array([0.26, 0.0, 0.18])
+    assert way_point_passed(way + np.array([0.0, REACH_VIA_TOL_M * 0.9, 0.0]), way, touch)
+    assert not way_point_passed(way - np.array([0.05, 0.0, 0.0]), way, touch)  # short of it
+    assert not way_point_passed(way + np.array([0.0, 0.0, 0.10]), way, touch)  # high above it
+    # Held-out room 1001's stuck reach: 5 cm from the point, 3 cm from the touch point.
+    assert way_point_passed(np.array([0.242, -0.027, 0.188]), way, touch)
+
+
+def test_a_palm_stopped_short_of_the_toy_has_its_point_moved_on_into_the_face() -> None:
+    from icub_cpg.behaviors.scenario import (
+        PUSH_EVERY_S,
+        PUSH_MAX_M,
+        PUSH_STEP_M,
+        Navigation,
+        ReachToy,
+    )
+
+    r = ReachToy(Navigation({}))
+    palm = np.array([0.3, 0.0, 0.18])
+    t = 0.0
+    for _ in range(3):  # still: one step each look
+        r._guard(t, palm)
+        t += PUSH_EVERY_S + 1e-3
+    assert r.push == pytest.approx(2 * PUSH_STEP_M)
+    for _ in range(10):
+        r._guard(t, palm)
+        t += PUSH_EVERY_S + 1e-3
+    assert r.push == pytest.approx(PUSH_MAX_M)  # never further
+    moving = ReachToy(Navigation({}))
+    for k in range(5):  # 1 cm per look: still on its way, no push
+        moving._guard(k * (PUSH_EVERY_S + 1e-3), palm + np.array([0.01 * k, 0.0, 0.0]))
+    assert moving.push == 0.0

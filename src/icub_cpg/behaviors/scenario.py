@@ -154,7 +154,21 @@ height, then on to it (issue layout, start seed 21: straight from the lifted pal
 the toy, the hand caught on the toy's corner; 3 cm back, the same; 6 and 9 cm, the palm got
 to the toy)."""
 REACH_VIA_TOL_M = 0.03
-"""A point on the way counts as passed when the measured palm is this close to it (m)."""
+"""A point on the way counts as passed when the measured palm is this close to it (m), or
+when the palm is nearer the touch point than the point on the way is (it got past it: held-out
+rooms 1001 and 1006 of ``docs/results/scenario.md``, 2026-12-18, ended with the palm 1 cm from
+the toy and 5 cm beyond a point on the way the arm could not reach back to)."""
+PUSH_STEP_M = 0.01
+"""Guarded approach: once past the point on the way, a palm that has stopped
+(:data:`PUSH_STILL_M` over :data:`PUSH_EVERY_S`) neither at the touch point nor pressing the toy
+(:data:`TOY_TOUCH_N`) has its point moved this far (m) on into the face the way the palm faces
+..."""
+PUSH_MAX_M = 0.03
+"""... at most this far in all (m; the map's error on a toy is ~1-3 cm) ..."""
+PUSH_EVERY_S = 0.3
+"""... looked at this often (s) ..."""
+PUSH_STILL_M = 0.003
+"""... the palm having moved less than this (m) since the last look."""
 REACH_HOLD_S = 0.3
 """The palm must stay within ``REACH_TOL`` of the point, or on the toy (:data:`TOY_TOUCH_N`),
 this long (s) for the reach to count."""
@@ -717,6 +731,15 @@ class StopCrawl:
         return "done" if self._t - self._t0 >= STOP_TIMEOUT_S else None
 
 
+def way_point_passed(palm: np.ndarray, way: np.ndarray, touch: np.ndarray) -> bool:
+    """Whether the palm (m) has passed the point on the way (:data:`REACH_VIA_TOL_M`) to the
+    touch point: within that of it, or nearer the touch point than it is."""
+    palm, way, touch = (np.asarray(v, dtype=float) for v in (palm, way, touch))
+    if float(np.linalg.norm(palm - way)) <= REACH_VIA_TOL_M:
+        return True
+    return float(np.linalg.norm(palm - touch)) < float(np.linalg.norm(way - touch))
+
+
 class ReachToy:
     """Reach the mapped toy (:class:`~icub_cpg.behaviors.reach.Reach` on all fours) with the
     hand whose shoulder is nearer it: the palm touches, at :data:`REACH_SIDE_Z`, the face of
@@ -749,12 +772,18 @@ class ReachToy:
         (1) or a mix (:data:`FACING_BLENDS`).  Chosen at the start."""
         self.touched_at: float | None = None
         """When the palm was found on the toy (s); the hand then goes back to the floor."""
+        self.push = 0.0
+        """How far (m) the touch point has been moved on into the face (:data:`PUSH_STEP_M`)."""
+        self._look: tuple[float, np.ndarray] | None = None  # (t, palm) of the last push look
         self.error_log: list[tuple[float, float]] = []
         """(t s, palm-to-aim distance m, as the robot measures it) every tick."""
 
-    def _aim(self, reading: Reading) -> tuple[np.ndarray, np.ndarray] | None:
+    def _aim(
+        self, reading: Reading, via: bool | None = None
+    ) -> tuple[np.ndarray, np.ndarray] | None:
         """The point to touch and the way the palm faces (start frame of the reach), or None
-        without a mapped toy; until :attr:`via` is 1, the point in front of it."""
+        without a mapped toy; until :attr:`via` is 1 (or with ``via`` True), the point in front
+        of it; the touch point is :attr:`push` on into the face."""
         nav = self.nav
         tr = nav.map.target()
         if tr is None or self.frame is None:
@@ -784,7 +813,7 @@ class ReachToy:
             face = (1.0 - b) * rot[:2, 0] + b * u
             face /= max(float(np.linalg.norm(face)), 1e-9)
             point = tr.xy - hw * u
-        back = REACH_VIA_BACK_M if self.via == 0 else 0.0
+        back = REACH_VIA_BACK_M if ((self.via == 0) if via is None else via) else -self.push
         xy = point - back * face
         return (to_start(self.frame, np.array([xy[0], xy[1], z])),
                 rot.T @ np.array([face[0], face[1], 0.0]))  # fmt: skip
@@ -857,8 +886,10 @@ class ReachToy:
         t = reading.time
         err = float(np.linalg.norm(reach.palm(reading) - reach.target))
         self.error_log.append((t, err))
-        if reach.phase == "touch" and via and err <= REACH_VIA_TOL_M:
-            self.via += 1  # from the next tick: the next point
+        if reach.phase == "touch" and via and aim is not None:
+            touch = self._aim(reading, via=False)
+            if touch is not None and way_point_passed(reach.palm(reading), aim[0], touch[0]):
+                self.via += 1  # from the next tick: the next point
         if reach.phase == "touch" and not via:
             if not reach.reachable and self._out is None:
                 self._out = "failed: the toy is out of the arm's reach"
@@ -870,6 +901,7 @@ class ReachToy:
                     reach.release(reading)  # the hand back on the floor, then done
             else:
                 self._near_since = None
+                self._guard(t, reach.palm(reading))
         if self.touched_at is not None:
             if (reach.released or t - self.touched_at >= RELEASE_TIMEOUT_S) and self._out is None:
                 self._out = "done"
@@ -878,6 +910,19 @@ class ReachToy:
                          f"{REACH_TIMEOUT_S:g} s")  # fmt: skip
         yaw = nav.yaw_to_target(reading)
         return nav.gaze(targets, reading, 0.0 if yaw is None else yaw)
+
+    def _guard(self, t: float, palm: np.ndarray) -> None:
+        """The guarded approach (:data:`PUSH_STEP_M`): the touch point moves on into the face
+        while the palm has stopped short of it without pressing the toy."""
+        if self._look is None:
+            self._look = (t, palm)
+            return
+        t0, p0 = self._look
+        if t - t0 < PUSH_EVERY_S:
+            return
+        if float(np.linalg.norm(palm - p0)) < PUSH_STILL_M and self.push < PUSH_MAX_M - 1e-9:
+            self.push = min(PUSH_MAX_M, self.push + PUSH_STEP_M)
+        self._look = (t, palm)
 
     def outcome(self) -> str | None:
         return self._out
