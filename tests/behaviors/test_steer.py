@@ -77,6 +77,17 @@ def test_the_pure_gradient_stalls_where_the_circulation_goes_sideways(case) -> N
     assert v[1] > 2 * abs(v[0])
 
 
+def test_the_mouth_of_a_passable_gap_is_no_trap() -> None:
+    # Tuning room 76: a 1.2 m gap between two obstacles, the toy beyond; the crawl entered
+    # the gap's mouth heading right, where the two pushes beat the pull, and circled there.
+    target = (2.925, -0.48)
+    peaks = [Peak((1.438, 0.568), 0.1955), Peak((1.753, -1.056), 0.2115)]
+    path = planar_run((0.16, -0.45), -1.0, target, peaks)
+    assert np.hypot(*(path[-1, :2] - np.array(target))) < 0.46  # arrived ...
+    assert len(path) * 0.05 < 30.0  # ... in 14 s (it circled for 120 s without the rule)
+    assert clearance(path, peaks) > ROBOT_RADIUS
+
+
 def test_the_way_round_is_the_shorter_one() -> None:
     peaks = [Peak((1.2, -0.1), 0.15)]
     assert FieldPlanner.side(np.zeros(2), np.array([2.5, 0.0]), peaks, [0]) == 1  # left

@@ -57,6 +57,14 @@ PEAK_GAIN = 3.0
 """An obstacle's peak height per (A_t s_i) (see the module docstring)."""
 CIRCULATION = 1.0
 """Weight of the circulation term (per unit of an obstacle's push)."""
+TRAP_RAD = math.radians(90.0)
+"""Where the field's direction (circulation included) points more than this (rad) away from
+the toy's bearing, the robot is in a trap of the surface, a valley whose way on is up a slope:
+the mouth of a gap between two obstacles whose pushes add up to more than the toy's pull
+(tuning room 76: a 1.2 m gap, wide enough to pass, circled for 110 s).  There the wanted
+heading is the tangent of the blocking cluster on the way round (:meth:`FieldPlanner.turns`,
+:data:`BLOCK_MARGIN` wide of the inflated peaks), or the toy's bearing when nothing blocks the
+straight way."""
 HEADING_GAIN = 2.0
 """Turn input per rad of heading error (full turn from 29 deg off)."""
 CIRCULATION_REACH = 1.5
@@ -186,9 +194,12 @@ class FieldPlanner:
         return sorted(cluster)
 
     @staticmethod
-    def side(p: np.ndarray, target: np.ndarray, peaks: Sequence[Peak], cluster: list[int]) -> int:
-        """+1 (round the cluster's left end, as seen from ``p``) or -1 (its right end),
-        whichever needs the smaller turn away from the toy's bearing."""
+    def turns(
+        p: np.ndarray, target: np.ndarray, peaks: Sequence[Peak], cluster: list[int],
+        margin: float = 0.0,
+    ) -> tuple[float, float]:  # fmt: skip
+        """How far (rad, >= 0) left and right of the toy's bearing from ``p`` the robot must
+        head to pass the cluster's inflated peaks, ``margin`` (m) wider (their tangents)."""
         p = np.asarray(p, float)
         bt = math.atan2(target[1] - p[1], target[0] - p[0])
         left = right = 0.0
@@ -196,9 +207,16 @@ class FieldPlanner:
             c = np.asarray(peaks[i].xy) - p
             d = float(np.linalg.norm(c))
             b = _wrap(math.atan2(c[1], c[0]) - bt)
-            half = math.asin(min(1.0, peaks[i].width / d)) if d > 0 else math.pi / 2
+            half = math.asin(min(1.0, (peaks[i].width + margin) / d)) if d > 0 else math.pi / 2
             left = max(left, b + half)  # how far left the robot must turn to clear it
             right = max(right, -(b - half))
+        return left, right
+
+    @staticmethod
+    def side(p: np.ndarray, target: np.ndarray, peaks: Sequence[Peak], cluster: list[int]) -> int:
+        """+1 (round the cluster's left end, as seen from ``p``) or -1 (its right end),
+        whichever needs the smaller turn away from the toy's bearing."""
+        left, right = FieldPlanner.turns(p, target, peaks, cluster)
         return 1 if left <= right else -1
 
     def heading(self, p: np.ndarray, target: np.ndarray, peaks: Sequence[Peak]) -> float:
@@ -210,7 +228,16 @@ class FieldPlanner:
             self.side_now = self.side(p, target, peaks, cluster)
         field = Field((float(target[0]), float(target[1])), tuple(peaks))
         v = field.direction(p, self.side_now)
-        return math.atan2(v[1], v[0])
+        wanted = math.atan2(v[1], v[0])
+        p = np.asarray(p, float)
+        bt = math.atan2(target[1] - p[1], target[0] - p[0])
+        if abs(_wrap(wanted - bt)) <= TRAP_RAD:
+            return wanted
+        # a trap: the surface rises between the robot and the toy (see TRAP_RAD)
+        if not cluster:
+            return bt
+        left, right = self.turns(p, target, peaks, cluster, BLOCK_MARGIN)
+        return _wrap(bt + left) if self.side_now > 0 else _wrap(bt - right)
 
 
 PLANAR_SPEED = 0.19
