@@ -177,8 +177,15 @@ TOY_TOUCH_N = 5.0
 the palm on the toy: the toy is taken as a cylinder round its centre, and a box met on its
 corner stops the palm up to ``half_width * (sqrt 2 - 1)`` (4 cm for the default toy) before
 the point."""
+BACK_TIMEOUT_S = 1.0
+"""Once on the toy the palm first backs out to the point on the way (:data:`REACH_VIA_BACK_M`
+back from the touch point), until within :data:`REACH_VIA_TOL_M` of it or for at most this
+long (s), then goes back to the floor (:meth:`~icub_cpg.behaviors.reach.Reach.release`).
+Without it the joint-space way back from the face pressed the hand into the toy (tuning room
+19: the pad's force rose from 11 to 152 N, the hand stayed on the toy and the robot fell
+sitting down)."""
 RELEASE_TIMEOUT_S = 3.0
-"""Longest the hand may take (s) to get back to the floor after touching the toy."""
+"""Longest the hand may take (s) to get back to the floor after backing out."""
 REACH_TIMEOUT_S = 6.0
 """The reach phase fails after this long (s): lifting the hand and touching take ~2-3 s."""
 ODOMETRY_SPEED = 0.19
@@ -751,9 +758,10 @@ class ReachToy:
     once the palm (measured: joint readings through the kinematics, and the base pose) has been
     within :data:`~icub_cpg.behaviors.reach.REACH_TOL` of the touch point for
     :data:`REACH_HOLD_S`, or its pad has felt the toy (:data:`TOY_TOUCH_N`) that long, and the
-    hand is back on the floor (:meth:`~icub_cpg.behaviors.reach.Reach.release`, at most
-    :data:`RELEASE_TIMEOUT_S`); failed when the IK finds the point out of the arm's reach, the toy
-    leaves the map, or after :data:`REACH_TIMEOUT_S`."""
+    hand has backed out (:data:`BACK_TIMEOUT_S`) and is back on the floor
+    (:meth:`~icub_cpg.behaviors.reach.Reach.release`, at most :data:`RELEASE_TIMEOUT_S`);
+    failed when the IK finds the point out of the arm's reach, the toy leaves the map, or after
+    :data:`REACH_TIMEOUT_S`."""
 
     def __init__(self, nav: Navigation) -> None:
         self.nav = nav
@@ -772,6 +780,7 @@ class ReachToy:
         (1) or a mix (:data:`FACING_BLENDS`).  Chosen at the start."""
         self.touched_at: float | None = None
         """When the palm was found on the toy (s); the hand then goes back to the floor."""
+        self._backing = False  # touched: backing out to the point on the way first
         self.push = 0.0
         """How far (m) the touch point has been moved on into the face (:data:`PUSH_STEP_M`)."""
         self._look: tuple[float, np.ndarray] | None = None  # (t, palm) of the last push look
@@ -886,7 +895,13 @@ class ReachToy:
         t = reading.time
         err = float(np.linalg.norm(reach.palm(reading) - reach.target))
         self.error_log.append((t, err))
-        if reach.phase == "touch" and via and aim is not None:
+        if self.touched_at is not None and self._backing:
+            if err <= REACH_VIA_TOL_M or t - self.touched_at >= BACK_TIMEOUT_S:
+                self._backing = False
+                reach.release(reading)  # the hand back on the floor, then done
+        elif self.touched_at is not None:
+            pass
+        elif reach.phase == "touch" and via and aim is not None:
             touch = self._aim(reading, via=False)
             if touch is not None and way_point_passed(reach.palm(reading), aim[0], touch[0]):
                 self.via += 1  # from the next tick: the next point
@@ -898,12 +913,13 @@ class ReachToy:
                 self._near_since = t if self._near_since is None else self._near_since
                 if t - self._near_since >= REACH_HOLD_S and self._out is None:
                     self.touched_at = t
-                    reach.release(reading)  # the hand back on the floor, then done
+                    self.via, self._backing = 0, True  # back out to the point on the way
             else:
                 self._near_since = None
                 self._guard(t, reach.palm(reading))
-        if self.touched_at is not None:
-            if (reach.released or t - self.touched_at >= RELEASE_TIMEOUT_S) and self._out is None:
+        if self.touched_at is not None and not self._backing:
+            over = t - self.touched_at >= BACK_TIMEOUT_S + RELEASE_TIMEOUT_S
+            if (reach.released or over) and self._out is None:
                 self._out = "done"
         elif t - self._t0 > REACH_TIMEOUT_S and self._out is None:
             self._out = (f"failed: the palm not within {REACH_TOL * 100:g} cm in "
