@@ -160,8 +160,10 @@ rooms 1001 and 1006 of ``docs/results/scenario.md``, 2026-12-18, ended with the 
 the toy and 5 cm beyond a point on the way the arm could not reach back to)."""
 PUSH_STEP_M = 0.01
 """Guarded approach: once past the point on the way, a palm that has stopped
-(:data:`PUSH_STILL_M` over :data:`PUSH_EVERY_S`) neither at the touch point nor pressing the toy
-(:data:`TOY_TOUCH_N`) has its point moved this far (m) on into the face the way the palm faces
+(:data:`PUSH_STILL_M` over :data:`PUSH_EVERY_S`) without pressing the toy (:data:`TOY_TOUCH_N`),
+at its touch point or short of it, has the point moved this far (m) on into the face the way
+the palm faces (the toy is where the palm feels it, not where the map puts it: tuning rooms 4
+and 33 ended 2.5-3.2 cm from the toy, the palm within 2 cm of a point the map put too near)
 ..."""
 PUSH_MAX_M = 0.03
 """... at most this far in all (m; the map's error on a toy is ~1-3 cm) ..."""
@@ -170,8 +172,8 @@ PUSH_EVERY_S = 0.3
 PUSH_STILL_M = 0.003
 """... the palm having moved less than this (m) since the last look."""
 REACH_HOLD_S = 0.3
-"""The palm must stay within ``REACH_TOL`` of the point, or on the toy (:data:`TOY_TOUCH_N`),
-this long (s) for the reach to count."""
+"""The palm must press the toy (:data:`TOY_TOUCH_N`), or stay within ``REACH_TOL`` of its point
+moved on as far as it goes (:data:`PUSH_MAX_M`), this long (s) for the reach to count."""
 TOY_TOUCH_N = 5.0
 """Once past the point in front of the toy, the reaching hand's pad pressed this hard (N) is
 the palm on the toy: the toy is taken as a cylinder round its centre, and a box met on its
@@ -754,10 +756,12 @@ class ReachToy:
     it; if the arm cannot, the toy is taken as a cylinder of its catalogued half-width round
     its mapped centre and the palm faces the heading or the toy (:data:`FACING_BLENDS`).  By
     way of a point :data:`REACH_VIA_BACK_M` back (passed when within
-    :data:`REACH_VIA_TOL_M`).  The point follows the map (a toy that moves is followed).  Done
-    once the palm (measured: joint readings through the kinematics, and the base pose) has been
-    within :data:`~icub_cpg.behaviors.reach.REACH_TOL` of the touch point for
-    :data:`REACH_HOLD_S`, or its pad has felt the toy (:data:`TOY_TOUCH_N`) that long, and the
+    :data:`REACH_VIA_TOL_M`).  The point follows the map (a toy that moves is followed), and
+    moves on into the face while the palm has stopped without feeling the toy
+    (:data:`PUSH_STEP_M`).  Done once its pad has felt the toy (:data:`TOY_TOUCH_N`) for
+    :data:`REACH_HOLD_S`, or the palm (measured: joint readings through the kinematics, and the
+    base pose) has been within :data:`~icub_cpg.behaviors.reach.REACH_TOL` of the point moved
+    on as far as it goes (:data:`PUSH_MAX_M`) that long, and the
     hand has backed out (:data:`BACK_TIMEOUT_S`) and is back on the floor
     (:meth:`~icub_cpg.behaviors.reach.Reach.release`, at most :data:`RELEASE_TIMEOUT_S`);
     failed when the IK finds the point out of the arm's reach, the toy leaves the map, or after
@@ -909,7 +913,8 @@ class ReachToy:
             if not reach.reachable and self._out is None:
                 self._out = "failed: the toy is out of the arm's reach"
             felt = reading.touch.get(f"{reach.hand}_arm", 0.0) >= TOY_TOUCH_N
-            if err <= REACH_TOL or felt:
+            pushed = self.push >= PUSH_MAX_M - 1e-9  # near a point as far on as it goes
+            if felt or (err <= REACH_TOL and pushed):
                 self._near_since = t if self._near_since is None else self._near_since
                 if t - self._near_since >= REACH_HOLD_S and self._out is None:
                     self.touched_at = t
