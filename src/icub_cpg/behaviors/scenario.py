@@ -179,10 +179,15 @@ TOY_TOUCH_N = 5.0
 the palm on the toy: the toy is taken as a cylinder round its centre, and a box met on its
 corner stops the palm up to ``half_width * (sqrt 2 - 1)`` (4 cm for the default toy) before
 the point."""
+BACK_OUT_M = 0.05
+"""Once on the toy the palm first backs out, towards a point :data:`REACH_VIA_BACK_M` back
+from where it met the toy (against the way it faces), until this far (m) back or for at most
+:data:`BACK_TIMEOUT_S` ..."""
 BACK_TIMEOUT_S = 1.0
-"""Once on the toy the palm first backs out to the point on the way (:data:`REACH_VIA_BACK_M`
-back from the touch point), until within :data:`REACH_VIA_TOL_M` of it or for at most this
-long (s), then goes back to the floor (:meth:`~icub_cpg.behaviors.reach.Reach.release`).
+"""... (s), then goes back to the floor (:meth:`~icub_cpg.behaviors.reach.Reach.release`).
+From where the palm met the toy, not from the mapped face: a toy the map put 5 cm too far
+left the point on the way 1 cm from it (held-out room 1012: the pad then pressed the toy at
+up to 152 N on the way back and the robot fell sitting down).
 Without it the joint-space way back from the face pressed the hand into the toy (tuning room
 19: the pad's force rose from 11 to 152 N, the hand stayed on the toy and the robot fell
 sitting down)."""
@@ -784,7 +789,8 @@ class ReachToy:
         (1) or a mix (:data:`FACING_BLENDS`).  Chosen at the start."""
         self.touched_at: float | None = None
         """When the palm was found on the toy (s); the hand then goes back to the floor."""
-        self._backing = False  # touched: backing out to the point on the way first
+        self._backing = False  # touched: backing out first
+        self._back: tuple[np.ndarray, np.ndarray] | None = None  # (palm on the toy, way back)
         self.push = 0.0
         """How far (m) the touch point has been moved on into the face (:data:`PUSH_STEP_M`)."""
         self._look: tuple[float, np.ndarray] | None = None  # (t, palm) of the last push look
@@ -801,6 +807,8 @@ class ReachToy:
         tr = nav.map.target()
         if tr is None or self.frame is None:
             return None
+        if self._back is not None and self.reach is not None and self.reach.facing is not None:
+            return self._back[1], self.reach.facing  # backing out
         sh = nav.shoulders(reading)[self._side]
         d = tr.xy - sh
         n = float(np.linalg.norm(d))
@@ -900,7 +908,10 @@ class ReachToy:
         err = float(np.linalg.norm(reach.palm(reading) - reach.target))
         self.error_log.append((t, err))
         if self.touched_at is not None and self._backing:
-            if err <= REACH_VIA_TOL_M or t - self.touched_at >= BACK_TIMEOUT_S:
+            assert self._back is not None and reach.facing is not None
+            touched, _ = self._back
+            out = float((touched - reach.palm(reading)) @ reach.facing)
+            if out >= BACK_OUT_M or t - self.touched_at >= BACK_TIMEOUT_S:
                 self._backing = False
                 reach.release(reading)  # the hand back on the floor, then done
         elif self.touched_at is not None:
@@ -909,7 +920,7 @@ class ReachToy:
             touch = self._aim(reading, via=False)
             if touch is not None and way_point_passed(reach.palm(reading), aim[0], touch[0]):
                 self.via += 1  # from the next tick: the next point
-        if reach.phase == "touch" and not via:
+        if reach.phase == "touch" and not via and self.touched_at is None:
             if not reach.reachable and self._out is None:
                 self._out = "failed: the toy is out of the arm's reach"
             felt = reading.touch.get(f"{reach.hand}_arm", 0.0) >= TOY_TOUCH_N
@@ -918,7 +929,10 @@ class ReachToy:
                 self._near_since = t if self._near_since is None else self._near_since
                 if t - self._near_since >= REACH_HOLD_S and self._out is None:
                     self.touched_at = t
-                    self.via, self._backing = 0, True  # back out to the point on the way
+                    self._backing = True  # back out from where the palm met the toy
+                    palm = reach.palm(reading)
+                    face = reach.facing if reach.facing is not None else np.zeros(3)
+                    self._back = (palm, palm - REACH_VIA_BACK_M * face)
             else:
                 self._near_since = None
                 self._guard(t, reach.palm(reading))
