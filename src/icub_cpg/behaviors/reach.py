@@ -79,6 +79,13 @@ LIFT_LOAD = 0.05
 """Largest share of the measured total pad load on the reaching hand at which it may lift."""
 SHIFT_TIMEOUT_S = 1.5
 """Longest wait for the weight to leave the lifted hand (s); then it moves on anyway."""
+RETRACT_POINTS = 4
+"""On all fours the way back to the lifted point goes by this many points on the straight line
+to it (each the arm's IK from the one before), so that the joints' straight way between two
+answers does not swing the hand forward, into what it touched), each sent once the previous
+one has arrived (:data:`SETTLED_RAD`) or after :data:`RETRACT_POINT_S`."""
+RETRACT_POINT_S = 0.75
+"""See :data:`RETRACT_POINTS` (s)."""
 RETRACT_TIMEOUT_S = 1.5
 """Longest wait (s) at the lifted point when the hand goes back (:meth:`Reach.release`)."""
 RAISE_M = 0.05
@@ -254,6 +261,7 @@ class Reach:
         self._last_aim: np.ndarray | None = None
         self._fixed_aim: np.ndarray | None = None
         self._q_ik = q.copy()
+        self._retract: list[np.ndarray] = []  # the way back's points still to go (all fours)
         if self.posture == "sitting":
             ik = find(kin, InverseKinematics)
             if ik is None:
@@ -484,11 +492,20 @@ class Reach:
         that posture.  All through the primitives' goals, so no target jumps."""
         self._begin("retract", reading)
         if self.posture == "all_fours":
-            sol = self._solve_sit(self.hand or "left", self._q_ik, self._lifted, torso=False)
-            self._q_ik = sol
-            self._set_goal(sol, self._sit_joints(self.hand or "left"), restart=True)
+            palm = self._palm_now(reading)
+            n = RETRACT_POINTS
+            self._retract = [palm + (k / n) * (self._lifted - palm) for k in range(1, n + 1)]
+            self._retract_next()
         else:
             self._home(reading)
+
+    def _retract_next(self) -> None:
+        """Send the palm to the next point of the way back (:data:`RETRACT_POINTS`)."""
+        point = self._retract.pop(0)
+        hand = self.hand or "left"
+        sol = self._solve_sit(hand, self._q_ik, point, torso=False)
+        self._q_ik = sol
+        self._set_goal(sol, self._sit_joints(hand), restart=True)
 
     def _home(self, reading: Reading) -> None:
         assert self.mp is not None
@@ -509,8 +526,12 @@ class Reach:
     def update(self, reading: Reading) -> np.ndarray:
         assert self.mp is not None, "start() first"
         if self.phase == "retract":
-            if self._settled() or reading.time - self._phase_t >= RETRACT_TIMEOUT_S:
-                self._home(reading)
+            if self._settled() or reading.time - self._phase_t >= RETRACT_POINT_S:
+                if self._retract:
+                    self._begin("retract", reading)
+                    self._retract_next()
+                else:
+                    self._home(reading)
         elif self.phase == "release":
             pass
         elif self.posture == "sitting":
