@@ -18,6 +18,12 @@ from icub_cpg.sim.render import renderer_available
 OK, WHY = renderer_available()
 
 
+def _with_ctrl_c() -> None:
+    """The child's Ctrl-C as at a terminal: a test run started in the background (``cmd &``)
+    ignores SIGINT, and a child inherits that (Python then installs no handler for it)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 @pytest.mark.skipif(not OK, reason=f"no offscreen renderer: {WHY}")
 def test_ctrl_c_during_a_crawl_keeps_a_playable_video(tmp_path: Path) -> None:
     import imageio.v3 as iio
@@ -27,7 +33,7 @@ def test_ctrl_c_during_a_crawl_keeps_a_playable_video(tmp_path: Path) -> None:
     cmd = [sys.executable, "-m", "icub_cpg.cli.main", "crawl", "--duration", "600", "--video",
            str(video), "--json"]  # fmt: skip
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            env=env)  # fmt: skip
+                            env=env, preexec_fn=_with_ctrl_c)  # fmt: skip
     try:
         deadline = time.monotonic() + 120
         while not video.exists() and proc.poll() is None and time.monotonic() < deadline:
@@ -51,7 +57,7 @@ def test_ctrl_c_stops_the_gui_server_cleanly(world: str) -> None:
     env = dict(os.environ, MUJOCO_GL=os.environ.get("MUJOCO_GL", "egl"))
     cmd = [sys.executable, "-m", "icub_cpg.cli.main", "gui", "--world", world, "--port", "0"]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            env=env)  # fmt: skip
+                            env=env, preexec_fn=_with_ctrl_c)  # fmt: skip
     try:
         assert proc.stderr is not None
         first = proc.stderr.readline()  # the page's address, once it is served

@@ -81,13 +81,11 @@ SHIFT_TIMEOUT_S = 1.5
 """Longest wait for the weight to leave the lifted hand (s); then it moves on anyway."""
 RETRACT_POINTS = 4
 """On all fours the way back to the lifted point goes by this many points on the straight line
-to it (each the arm's IK from the one before), so that the joints' straight way between two
-answers does not swing the hand forward, into what it touched), each sent once the previous
-one has arrived (:data:`SETTLED_RAD`) or after :data:`RETRACT_POINT_S`."""
+to it, each the arm's IK answer from the one before, so that the joints' straight way between
+two answers does not swing the hand forward into what it touched; each point is sent once the
+previous one has been reached (:data:`SETTLED_RAD`) or after :data:`RETRACT_POINT_S`."""
 RETRACT_POINT_S = 0.75
-"""See :data:`RETRACT_POINTS` (s)."""
-RETRACT_TIMEOUT_S = 1.5
-"""Longest wait (s) at the lifted point when the hand goes back (:meth:`Reach.release`)."""
+"""Longest wait (s) at each point of the way back (:data:`RETRACT_POINTS`)."""
 RAISE_M = 0.05
 """On all fours the palm first goes this far straight up (m): by the arm alone it takes the
 hand's load to 0 % without a fall (``experiments/all_fours_loads.py --raise``, seed 0)."""
@@ -486,8 +484,8 @@ class Reach:
     # ------------------------------------------------------------------ release
     def release(self, reading: Reading) -> None:
         """Take the hand back (from the next tick): on all fours first to the point it was
-        lifted to (the arm's IK, the point only: phase ``retract``), then, once there
-        (:data:`SETTLED_RAD`) or after :data:`RETRACT_TIMEOUT_S`, every joint to the posture
+        lifted to, by :data:`RETRACT_POINTS` points on the way (the arm's IK, the points only:
+        phase ``retract``), then, once there, every joint to the posture
         held at the start (phase ``release``: the palm back on the floor); seated straight to
         that posture.  All through the primitives' goals, so no target jumps."""
         self._begin("retract", reading)

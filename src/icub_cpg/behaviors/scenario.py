@@ -185,8 +185,8 @@ from where it met the toy (against the way it faces), until this far (m) back or
 :data:`BACK_TIMEOUT_S` ..."""
 BACK_TIMEOUT_S = 1.0
 """... (s), then goes back to the floor (:meth:`~icub_cpg.behaviors.reach.Reach.release`).
-From where the palm met the toy, not from the mapped face: a toy the map put 5 cm too far
-left the point on the way 1 cm from it (held-out room 1012: the pad then pressed the toy at
+From where the palm met the toy, not from the mapped face: a toy 5 cm nearer than the map put
+it left the point on the way 1 cm from it (held-out room 1012: the pad then pressed the toy at
 up to 152 N on the way back and the robot fell sitting down).
 Without it the joint-space way back from the face pressed the hand into the toy (tuning room
 19: the pad's force rose from 11 to 152 N, the hand stayed on the toy and the robot fell
@@ -907,15 +907,13 @@ class ReachToy:
         t = reading.time
         err = float(np.linalg.norm(reach.palm(reading) - reach.target))
         self.error_log.append((t, err))
-        if self.touched_at is not None and self._backing:
-            assert self._back is not None and reach.facing is not None
-            touched, _ = self._back
-            out = float((touched - reach.palm(reading)) @ reach.facing)
-            if out >= BACK_OUT_M or t - self.touched_at >= BACK_TIMEOUT_S:
-                self._backing = False
-                reach.release(reading)  # the hand back on the floor, then done
-        elif self.touched_at is not None:
-            pass
+        if self.touched_at is not None:
+            if self._backing:
+                assert self._back is not None and reach.facing is not None
+                out = float((self._back[0] - reach.palm(reading)) @ reach.facing)
+                if out >= BACK_OUT_M or t - self.touched_at >= BACK_TIMEOUT_S:
+                    self._backing = False
+                    reach.release(reading)  # the hand back on the floor, then done
         elif reach.phase == "touch" and via and aim is not None:
             touch = self._aim(reading, via=False)
             if touch is not None and way_point_passed(reach.palm(reading), aim[0], touch[0]):
