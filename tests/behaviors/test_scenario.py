@@ -167,3 +167,43 @@ def test_a_palm_stopped_short_of_the_toy_has_its_point_moved_on_into_the_face() 
     for k in range(5):  # 1 cm per look: still on its way, no push
         moving._guard(k * (PUSH_EVERY_S + 1e-3), palm + np.array([0.01 * k, 0.0, 0.0]))
     assert moving.push == 0.0
+
+
+def test_with_the_face_out_of_reach_the_palm_faces_the_way_turned_least_off_it() -> None:
+    import math
+    from types import SimpleNamespace
+
+    from icub_cpg.behaviors.scenario import FACING_BLENDS, REACH_TOL, ReachToy
+
+    def turned(deg: float) -> np.ndarray:
+        a = math.radians(deg)
+        return np.array([math.cos(a), math.sin(a), 0.0])
+
+    # The face's inward normal is +x; each blend faces some way off it (deg).
+    off = {None: 0.0, 0.0: 27.0, 0.5: 20.0, 1.0: 14.0, 0.25: 24.0, 0.75: 17.0}
+    assert set(off) == {None, *FACING_BLENDS}
+
+    class Stub(ReachToy):
+        def _aim(self, reading, via=None):
+            return np.array([0.3, 0.0, 0.18]), turned(off[self.blend])
+
+    def chosen(face_seen: bool, face_miss: float, out_of_reach: tuple = ()) -> float | None:
+        target = SimpleNamespace(face_angle=lambda: 0.0 if face_seen else None)
+        r = Stub(SimpleNamespace(map=SimpleNamespace(target=lambda: target)))
+
+        def miss(aim, facing):
+            a = round(math.degrees(math.atan2(facing[1], facing[0])))
+            b = next(k for k, v in off.items() if round(v) == a)
+            if b is None:
+                return face_miss
+            return 2 * REACH_TOL if b in out_of_reach else 0.2 * REACH_TOL
+
+        r.reach = SimpleNamespace(miss=miss, set_target=lambda t: None,
+                                  set_facing=lambda f: None)  # fmt: skip
+        r._choose_facing(reading(0.0))
+        return r.blend
+
+    assert chosen(True, 0.2 * REACH_TOL) is None  # the face itself, in reach
+    assert chosen(True, 2 * REACH_TOL) == 1.0  # in reach and 14 deg off, not the first (27)
+    assert chosen(True, 2 * REACH_TOL, out_of_reach=(1.0,)) == 0.75  # the next least off
+    assert chosen(False, 0.0) == FACING_BLENDS[0]  # no face seen: the first in reach

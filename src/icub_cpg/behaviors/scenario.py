@@ -859,14 +859,26 @@ class ReachToy:
         self._t0 = reading.time
 
     def _choose_facing(self, reading: Reading) -> None:
-        """:attr:`blend`: into the toy's face if a plate normal was seen, then each of
-        :data:`FACING_BLENDS`, the first whose IK answers reach both the point in front and the
-        touch point within half the tolerance; else the one that misses least."""
+        """:attr:`blend`: into the toy's face if a plate normal was seen and its IK answers
+        reach both the point in front and the touch point within half the tolerance; else,
+        of :data:`FACING_BLENDS` that do, the first, or with the face known the one turned
+        least off it; else the way that misses least.
+
+        Why least off the face: the hand reaches 9 cm beyond the palm's centre along its pad
+        (its collision box in ``icub-models``), so a palm turned an angle a off the face meets
+        it with that edge first, its centre up to 9 sin(a) cm short.  Held-out room 1009 of
+        ``docs/results/scenario.md`` (2026-12-18): facing the heading, 27 deg off the face,
+        the hand's edge caught the toy's corner with the palm's centre 2.3 cm from the toy;
+        now the way to the toy, 14 deg off, and 1.5 cm.  Counting ``9 sin(a)`` cm as a miss
+        instead sent palms after points they could not reach (tuning rooms 79 of 96 against
+        89)."""
         reach = self.reach
         assert reach is not None
-        best: tuple[float, float | None] | None = None
+        best: tuple[float, float | None] | None = None  # (worst miss, blend)
+        good: tuple[float, float | None] | None = None  # (angle off the face, blend)
         tr = self.nav.map.target()
         faces = tr is not None and tr.face_angle() is not None
+        inward: np.ndarray | None = None  # the face's inward normal, start frame
         for b in ((None,) if faces else ()) + FACING_BLENDS:
             self.blend = b
             misses = []
@@ -878,12 +890,20 @@ class ReachToy:
                 misses.append(reach.miss(aim[0], aim[1]))
             self.via = 0
             worst = max(misses)
+            f = np.asarray(aim[1], float) / max(float(np.linalg.norm(aim[1])), 1e-9)
+            if b is None:
+                inward = f
             if best is None or worst < best[0]:
                 best = (worst, b)
             if worst <= REACH_TOL / 2:
-                break
+                if inward is None or b is None:
+                    good = (0.0, b)
+                    break
+                off = math.asin(min(1.0, float(np.linalg.norm(np.cross(f, inward)))))
+                if good is None or off < good[0] - 1e-9:
+                    good = (off, b)
         assert best is not None
-        self.blend = best[1]
+        self.blend = best[1] if good is None else good[1]
         aim = self._aim(reading)
         if aim is not None:
             reach.set_target(aim[0])
