@@ -32,6 +32,7 @@ values:
         rate: 0.8
         wait: {converged_rad: 0.15, steady_radps: 0.3, tilt_deg: [0, 25]}
         timeout_s: 3.0
+        recover: {knee: -1.8}
       - name: legs_up
         joints: {hip_pitch: 1.9, ankle_pitch: -0.3}
         rate: 0.8
@@ -125,6 +126,12 @@ provenance:
       self-contacts of median 790 N, max 1371 N (the raised legs pinch the forearms); no
       legs_in recovery: 12/32 (max 298 N); with the arms out, shoulder roll 1.2: 12/32, 1.0 at
       hip pitch 2.25: 16/32, 2.0: 29/32 (max 572 N), 2.1: 32/32 (median 206 N, max 550 N), kept
+      Then (2026-12-18, straddle recover knee -1.8): not searched: /work scratch script
+      overriding the straddle recovery, on the scenario tuning rooms whose sit-down timed out
+      in straddle (experiments/scenario_tuning.py 0 96: rooms 5, 25, 78, 83, a leg folded
+      against an obstacle beside the robot, its knee 1-1.5 rad short of straight).  Tried:
+      knee -1.8 with hip roll 1.2 (3 of 4 seated), 1.0 (1 of 4), 1.4 (4 of 4), knee -1.8
+      alone (4 of 4), kept: the blocked leg stays folded and the other folds with it
     seeds: >-
       start seed 0 (tuning seeds); no held-out seed or randomized draw looked at.
       Then (2026-12-17, robustness; legs_up ankle_pitch -0.3, was 0.5):
@@ -139,7 +146,9 @@ provenance:
       pitch 2.25 alone: 20/20 randomized seated, but the 3 recovered runs pressed the arms
       with 985-1190 N; that is why the arms-out variants were tried (on the tuning draws only)
       before the report was run again
-    date: "2026-12-17"
+      Then (2026-12-18, straddle recovery): scenario tuning rooms 5, 25, 78, 83 (nominal); no
+      held-out room, seed or draw looked at before the reports
+    date: "2026-12-17 (the straddle recovery 2026-12-18)"
     objective: >-
       Not a number: the transition ends in its posture band with only the allowed bodies on
       the floor and no fall; checked with icub-cpg transition all-fours sitting --seed 0
@@ -158,6 +167,9 @@ provenance:
       transition alone, seeds 4-19 nominal 16/16 and draws 0-47 48/48 without a fall (43/48),
       self-contact peak median 208 N (197), max 412 N; the 32 high-friction draws 32/32
       (12/32), median 206 N, max 550 N
+      Then (2026-12-18, straddle recovery): rooms 5, 25, 78, 83 seated, none falling (all 4
+      timed out in straddle before, 2 of them falling); tried only where straddle times out,
+      so a run that got past it before is not changed
     commit: "2922caf 'Posture transitions: keyframe manager ...' (legs_up/sit waits and the dropped elbows keyframe: ab557f8); made robust 2026-12-17: this entry's last commit, 'transitions: both hands down while the right knee folds ...'"
   - values: [sitting_to_all_fours]
     command: >-
