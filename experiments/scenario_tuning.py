@@ -1,10 +1,10 @@
 """Scenario runs on tuning layouts (random layout seeds 0-999 with start seed = layout seed mod
 20, both tuning sets): one line per run (seed, arrived, reached, success, palm to toy m,
-collisions, failure, time, toy position, when the toy was first mapped, where the path ended),
-then the counts.  The search scan (``SEARCH_PERIOD_S``,
-the full neck-yaw sweep while the toy is unmapped) was chosen with layouts 0-7: 3 of 8 arrived
-before (toy hidden behind an obstacle, then passed beside the robot out of the +-0.45 rad
-scan), 8 of 8 after.
+collisions, failure, time, toy position, when the toy was first mapped, where the path ended,
+fell: also after a phase failed, e.g. a keyframe that timed out), then the counts.  The search
+scan (``SEARCH_PERIOD_S``, the full neck-yaw sweep while the toy is unmapped) was chosen with
+layouts 0-7: 3 of 8 arrived before (toy hidden behind an obstacle, then passed beside the
+robot out of the +-0.45 rad scan), 8 of 8 after.
 
     PYTHONPATH=src .venv/bin/python experiments/scenario_tuning.py FIRST LAST [FRICTION]
 
@@ -44,7 +44,7 @@ def job(s: int, draw: int | None = None) -> tuple:
     return (s, draw, res["arrived"], res["reached"], res["success"],
             round(res["final_distance_m"], 3), res["collisions"], res["failure"],
             round(res["time_s"], 1), lay.target.pos, seen_t,
-            (round(p[-1][1], 2), round(p[-1][2], 2)) if p else None)  # fmt: skip
+            (round(p[-1][1], 2), round(p[-1][2], 2)) if p else None, res["fell"])  # fmt: skip
 
 
 def job_pair(a: tuple[int, int | None]) -> tuple:
@@ -63,6 +63,6 @@ if __name__ == "__main__":
         print(row)
     print(
         f"arrived {sum(r[2] for r in rows)}, reached {sum(r[3] for r in rows)}, "
-        f"success {sum(r[4] for r in rows)}, fell {sum('fell' in (r[7] or '') for r in rows)} "
+        f"success {sum(r[4] for r in rows)}, fell {sum(r[-1] for r in rows)} "
         f"of {len(rows)}"
     )
