@@ -147,7 +147,8 @@ provenance:
       with 985-1190 N; that is why the arms-out variants were tried (on the tuning draws only)
       before the report was run again
       Then (2026-12-18, straddle recovery): scenario tuning rooms 5, 25, 78, 83 (nominal); no
-      held-out room, seed or draw looked at before the reports
+      held-out room, seed or draw run with the variants.  Held-out room 1018 fails the same
+      way; its trace had been looked at in the session before, when the cause was noted
     date: "2026-12-17 (the straddle recovery 2026-12-18)"
     objective: >-
       Not a number: the transition ends in its posture band with only the allowed bodies on
@@ -168,9 +169,9 @@ provenance:
       self-contact peak median 208 N (197), max 412 N; the 32 high-friction draws 32/32
       (12/32), median 206 N, max 550 N
       Then (2026-12-18, straddle recovery): rooms 5, 25, 78, 83 seated, none falling (all 4
-      timed out in straddle before, 2 of them falling); tried only where straddle times out,
+      timed out in straddle before, 5 and 25 then falling); tried only where straddle times out,
       so a run that got past it before is not changed
-    commit: "2922caf 'Posture transitions: keyframe manager ...' (legs_up/sit waits and the dropped elbows keyframe: ab557f8); made robust 2026-12-17: this entry's last commit, 'transitions: both hands down while the right knee folds ...'"
+    commit: "2922caf 'Posture transitions: keyframe manager ...' (legs_up/sit waits and the dropped elbows keyframe: ab557f8); made robust 2026-12-17: this entry's last commit, 'transitions: both hands down while the right knee folds ...'; the straddle recovery: ff73137 'Sitting down: a straddle stopped by an obstacle ...'"
   - values: [sitting_to_all_fours]
     command: >-
       not searched: the infants' side-sit path (seed Fig. 12) found by hand in scratch
