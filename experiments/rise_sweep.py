@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import math
 import sys
-from collections.abc import Callable
 
 import mujoco
 import numpy as np
@@ -24,8 +23,8 @@ import numpy as np
 from icub_cpg.behaviors.crawl import heading
 from icub_cpg.behaviors.episode import run_episode
 from icub_cpg.behaviors.transition import PostureTransition, mirrored, transition_between
-from icub_cpg.robot.protocol import Reading
 from icub_cpg.robot.safety import SafeRobot
+from icub_cpg.runs.transition import _Over
 from icub_cpg.sim.robot import SimRobot
 
 
@@ -45,31 +44,14 @@ def geom_points(m: mujoco.MjModel, d: mujoco.MjData, g: int) -> list[tuple[float
     return [(float(pos[0]), float(pos[1]), float(m.geom_rbound[g]))]
 
 
-class _Done:
-    """Ends the run once the transition has finished (a ``Termination``)."""
-
-    name = "done"
-
-    def __init__(self, tr: PostureTransition) -> None:
-        self.tr = tr
-
-    def checker(self, robot: object) -> Callable[[Reading], str | None]:
-        return lambda reading: "finished" if self.tr.finished else None
-
-
 def sweep(seed: int, side: str) -> tuple[list[tuple[float, float]], dict[str, tuple]]:
     """The covered points (x, y) of one rise, and per body its furthest-forward point
     (x, y, time s)."""
     robot = SimRobot(posture="sitting", seed=seed)
     m, d = robot.model, robot.data
     root = m.body("root_link").id
-    geoms = []
-    for g in range(m.ngeom):
-        top = int(m.geom_bodyid[g])
-        while top not in (0, root):
-            top = int(m.body_parentid[top])
-        if top == root and m.geom_contype[g] | m.geom_conaffinity[g]:
-            geoms.append(g)
+    geoms = [g for g in range(m.ngeom) if m.body_rootid[m.geom_bodyid[g]] == root
+             and m.geom_contype[g] | m.geom_conaffinity[g]]  # fmt: skip
     mujoco.mj_forward(m, d)
     p0 = d.xpos[root][:2].copy()
     psi = heading(d.xquat[root].copy())  # the behaviours' heading (the root's x points back)
@@ -95,7 +77,7 @@ def sweep(seed: int, side: str) -> tuple[list[tuple[float, float]], dict[str, tu
     safe = SafeRobot(robot)
     plan = transition_between("sitting", "all_fours", safe.joint_limits)
     tr = PostureTransition(mirrored(plan) if side == "left" else plan)
-    run_episode(safe, tr, 20.0, [_Done(tr)], record=False)
+    run_episode(safe, tr, 20.0, [_Over(lambda: tr.finished)], record=False)
     if not tr.succeeded:
         print(f"seed {seed} {side}: the transition failed: {tr.failure}", file=sys.stderr)
     robot.close()
